@@ -1,0 +1,34 @@
+# vbi — two commands on a fresh machine with only python3:
+#   make figures   set up .venv and regenerate every figure of the paper into figures/
+#   make test      set up .venv and run the test suite (unit tests + notebooks with nbval)
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+BUILD  ?= build
+
+.PHONY: all venv test figures bench clean
+
+all: test
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test,notebooks]"
+	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+figures: $(STAMP)
+	$(BIN)/python -m vbi.workbook --figures figures --build $(BUILD)/notebooks
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_deterministic.py
+	$(BIN)/python benchmarks/bench_random.py
+
+clean:
+	rm -rf $(BUILD) .pytest_cache

@@ -1,0 +1,246 @@
+"""Finite-element model of a simply supported Euler–Bernoulli beam (the bridge, Eq. 17).
+
+Plane beam elements with Hermite-cubic shape functions and consistent mass; each node
+has a deflection w (m, upward positive) and a rotation θ (rad); the deflections of the
+two end nodes are fixed. A contact point between nodes is mapped onto the nodal DOFs by
+the element's shape functions (the paper's position matrix L_b(x)); off the span
+(x < 0 or x > L) the wheel rides on rigid ground and the mapping is zero.
+
+The bridge is integrated in modal coordinates with *all* modes by default: with
+classical (e.g. Rayleigh) damping, Newmark-β applied mode by mode is algebraically the
+same as Newmark-β on the full FE system, and each mode is a scalar recursion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.linalg as sla
+
+from ._validation import finite_array, integer_at_least, nonnegative, positive
+
+__all__ = ["Beam", "Rayleigh", "ModalBasis"]
+
+
+@dataclass(frozen=True)
+class Rayleigh:
+    """Rayleigh damping ``C = alpha M + beta K``.
+
+    Attributes
+    ----------
+    alpha : float
+        Mass-proportional coefficient, 1/s.
+    beta : float
+        Stiffness-proportional coefficient, s.
+    """
+
+    alpha: float
+    beta: float
+
+    def __post_init__(self):
+        nonnegative("Rayleigh.alpha", self.alpha, "1/s")
+        nonnegative("Rayleigh.beta", self.beta, "s")
+
+    @classmethod
+    def from_ratio(cls, zeta: float, f1: float, f2: float) -> Rayleigh:
+        """Coefficients giving damping ratio ``zeta`` at frequencies ``f1`` and ``f2`` (Hz)."""
+        zeta = nonnegative("zeta", zeta)
+        w1, w2 = 2 * np.pi * positive("f1", f1, "Hz"), 2 * np.pi * positive("f2", f2, "Hz")
+        return cls(alpha=2 * zeta * w1 * w2 / (w1 + w2), beta=2 * zeta / (w1 + w2))
+
+    def ratio(self, omega):
+        """Modal damping ratio at circular frequency ``omega`` (rad/s)."""
+        omega = np.asarray(omega, dtype=float)
+        return 0.5 * (self.alpha / omega + self.beta * omega)
+
+
+@dataclass(frozen=True)
+class ModalBasis:
+    """Mass-normalised modes of the beam.
+
+    Attributes
+    ----------
+    omega : (n_modes,) ndarray, rad/s
+    zeta : (n_modes,) ndarray, damping ratios
+    shapes : (n_dof, n_modes) ndarray, ``shapesᵀ M shapes = I``
+    """
+
+    omega: np.ndarray
+    zeta: np.ndarray
+    shapes: np.ndarray
+
+    @property
+    def n_modes(self) -> int:
+        return self.omega.size
+
+
+class Beam:
+    """Simply supported beam with ``n_elements`` Hermite elements.
+
+    Parameters
+    ----------
+    length : float
+        Span L, m.
+    EI : float
+        Bending stiffness, N·m².
+    mass_per_length : float
+        ρA, kg/m.
+    n_elements : int
+        Number of plane beam elements, >= 2 (paper: 50).
+    damping : None, float or Rayleigh
+        None: undamped (the paper). A float ζ: Rayleigh damping with ratio ζ at the first
+        two modes. A :class:`Rayleigh`: those coefficients.
+    """
+
+    def __init__(self, length: float, EI: float, mass_per_length: float,
+                 n_elements: int = 50, damping: float | Rayleigh | None = None):
+        self.length = positive("length", length, "m")
+        self.EI = positive("EI", EI, "N*m^2")
+        self.mass_per_length = positive("mass_per_length", mass_per_length, "kg/m")
+        self.n_elements = integer_at_least("n_elements", n_elements, 2)
+        if damping is None or isinstance(damping, Rayleigh):
+            self._damping_spec = damping
+        else:
+            self._damping_spec = nonnegative("damping", damping, "damping ratio")
+        self.element_length = self.length / self.n_elements
+        self.nodes = np.linspace(0.0, self.length, self.n_elements + 1)
+        self.nodes.setflags(write=False)
+        n_full = 2 * (self.n_elements + 1)
+        # free DOFs: every rotation and the deflections of the inner nodes
+        fixed = {0, 2 * self.n_elements}
+        self.free_dofs = np.array([d for d in range(n_full) if d not in fixed])
+        self._full_to_free = -np.ones(n_full, dtype=int)
+        self._full_to_free[self.free_dofs] = np.arange(self.free_dofs.size)
+
+    # ------------------------------------------------------------------ matrices
+    @property
+    def n_dof(self) -> int:
+        """Number of free DOFs, 2 n_elements."""
+        return self.free_dofs.size
+
+    def _element_matrices(self):
+        le, EI, m = self.element_length, self.EI, self.mass_per_length
+        ke = EI / le**3 * np.array([
+            [12, 6 * le, -12, 6 * le],
+            [6 * le, 4 * le**2, -6 * le, 2 * le**2],
+            [-12, -6 * le, 12, -6 * le],
+            [6 * le, 2 * le**2, -6 * le, 4 * le**2]])
+        me = m * le / 420 * np.array([
+            [156, 22 * le, 54, -13 * le],
+            [22 * le, 4 * le**2, 13 * le, -3 * le**2],
+            [54, 13 * le, 156, -22 * le],
+            [-13 * le, -3 * le**2, -22 * le, 4 * le**2]])
+        return ke, me
+
+    @cached_property
+    def _assembled(self):
+        ke, me = self._element_matrices()
+        n_full = 2 * (self.n_elements + 1)
+        K = np.zeros((n_full, n_full))
+        M = np.zeros((n_full, n_full))
+        for e in range(self.n_elements):
+            idx = slice(2 * e, 2 * e + 4)
+            K[idx, idx] += ke
+            M[idx, idx] += me
+        f = self.free_dofs
+        K, M = K[np.ix_(f, f)], M[np.ix_(f, f)]
+        K.setflags(write=False)
+        M.setflags(write=False)
+        return M, K
+
+    @property
+    def M(self) -> np.ndarray:
+        """(n_dof, n_dof) consistent mass matrix, kg (kg·m² for rotations)."""
+        return self._assembled[0]
+
+    @property
+    def K(self) -> np.ndarray:
+        """(n_dof, n_dof) stiffness matrix, N/m."""
+        return self._assembled[1]
+
+    @cached_property
+    def rayleigh(self) -> Rayleigh | None:
+        """The Rayleigh coefficients in use, or None when undamped."""
+        spec = self._damping_spec
+        if spec is None or isinstance(spec, Rayleigh):
+            return spec
+        f = self.closed_form_frequencies(2)
+        return Rayleigh.from_ratio(spec, f[0], f[1])
+
+    @property
+    def C(self) -> np.ndarray:
+        """(n_dof, n_dof) damping matrix, N·s/m."""
+        r = self.rayleigh
+        if r is None:
+            return np.zeros_like(self.M)
+        return r.alpha * self.M + r.beta * self.K
+
+    # ------------------------------------------------------------------ modes
+    @cached_property
+    def modes(self) -> ModalBasis:
+        """All mass-normalised modes, sorted by frequency."""
+        lam, phi = sla.eigh(self.K, self.M)
+        omega = np.sqrt(np.clip(lam, 0.0, None))
+        zeta = np.zeros_like(omega) if self.rayleigh is None else self.rayleigh.ratio(omega)
+        for a in (omega, zeta, phi):
+            a.setflags(write=False)
+        return ModalBasis(omega=omega, zeta=zeta, shapes=phi)
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Natural frequencies of the FE model, Hz."""
+        return self.modes.omega / (2 * np.pi)
+
+    def closed_form_frequencies(self, n: int) -> np.ndarray:
+        """First ``n`` exact frequencies ``f_j = j²π/(2L²) √(EI/ρA)``, Hz."""
+        j = np.arange(1, integer_at_least("n", n, 1) + 1)
+        return j**2 * np.pi / (2 * self.length**2) * np.sqrt(self.EI / self.mass_per_length)
+
+    # ------------------------------------------------------------------ contact points
+    def shape_matrix(self, x) -> np.ndarray:
+        """Interpolation rows L_b(x): deflection at points ``x`` from the free DOFs.
+
+        Parameters
+        ----------
+        x : array_like, m
+            Positions along the span, any shape.
+
+        Returns
+        -------
+        (*x.shape, n_dof) ndarray
+            ``w(x) = shape_matrix(x) @ Y_b``; zero rows for points off the span.
+        """
+        x = np.asarray(x, dtype=float)
+        flat = x.ravel()
+        out = np.zeros((flat.size, self.n_dof))
+        on = (flat >= 0.0) & (flat <= self.length)
+        xs = flat[on]
+        le = self.element_length
+        e = np.minimum((xs / le).astype(int), self.n_elements - 1)
+        xi = xs / le - e
+        N = np.stack([1 - 3 * xi**2 + 2 * xi**3, le * (xi - 2 * xi**2 + xi**3),
+                      3 * xi**2 - 2 * xi**3, le * (-xi**2 + xi**3)], axis=1)
+        rows = np.flatnonzero(on)
+        for local in range(4):
+            cols = self._full_to_free[2 * e + local]
+            keep = cols >= 0  # drop the fixed support deflections
+            out[rows[keep], cols[keep]] = N[keep, local]
+        return out.reshape(x.shape + (self.n_dof,))
+
+    def modal_values(self, x, n_modes: int | None = None) -> np.ndarray:
+        """Mode shapes at points ``x``: ``(*x.shape, n_modes)``, per unit modal mass."""
+        phi = self.modes.shapes if n_modes is None else self.modes.shapes[:, :n_modes]
+        return self.shape_matrix(x) @ phi
+
+    def static_deflection(self, x_load, load, x) -> np.ndarray:
+        """Deflection at ``x`` under downward point loads ``load`` (N) at ``x_load`` (m)."""
+        Nl = self.shape_matrix(np.atleast_1d(x_load))
+        f = -Nl.T @ finite_array("load", np.atleast_1d(load))
+        return self.shape_matrix(x) @ np.linalg.solve(self.K, f)
+
+    def __repr__(self) -> str:
+        return (f"Beam(length={self.length:g}, EI={self.EI:g}, mass_per_length="
+                f"{self.mass_per_length:g}, n_elements={self.n_elements}, "
+                f"damping={self._damping_spec!r})")

@@ -1,0 +1,291 @@
+"""Deterministic analysis of the coupled vehicle–bridge system.
+
+Both subsystems are advanced with Newmark-β (Eqs. 19–36) and coupled through the linear
+contact springs of Eq. 18, ``F_i = k (y_b(x_i) + r(x_i) − y_w,i)``: the wheel gets
+``+F_i``, the bridge ``−(G + F_i)`` at the contact point. Two solvers give the same
+discrete solution:
+
+* ``"direct"``: at every step the vehicle's and the bridge's Newmark predictors are
+  formed, the contact forces at ``t_j`` are found from a small (n_axles × n_axles)
+  compatibility system, and both steps are finished (a monolithic, time-varying solve);
+* ``"iteration"``: the whole-process inter-system iteration of Zhang & Xia (2013): the
+  vehicle runs over the whole history on ``rail = bridge deflection + r``, then the
+  bridge runs over the whole history under the resulting forces, until the relative
+  change of the contact-point deflections is below ``tol`` (optionally relaxed).
+
+Every solver is vectorised over a batch of irregularity samples.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validation import choice, integer_at_least, positive
+from .outputs import OutputSpec, parse_outputs
+from .problem import Problem
+
+__all__ = ["simulate", "SimulationResult", "evaluate_profile", "SOLVERS"]
+
+SOLVERS = ("iteration", "direct")
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Histories of one crossing (or of a batch of crossings).
+
+    Attributes
+    ----------
+    t : (n + 1,) ndarray, s
+    histories : mapping name → ndarray
+        ``(n + 1,)`` per response (``(n + 1, n_axles)`` for ``"contact_force"``); with a
+        batch of ``S`` samples a leading axis of length S.
+    solver : str
+    sweeps : int
+        Whole-process iterations used (1 for the direct solver).
+    residual : float
+        Final relative change of the contact-point deflections (0 for direct).
+    """
+
+    t: np.ndarray
+    histories: Mapping[str, np.ndarray]
+    solver: str
+    sweeps: int = 1
+    residual: float = 0.0
+    problem: Problem | None = field(default=None, repr=False)
+    _modal: np.ndarray | None = field(default=None, repr=False)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.histories[name]
+        except KeyError:
+            raise KeyError(f"no history {name!r}; available: {sorted(self.histories)}") from None
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.histories
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(self.histories)
+
+    def bridge_displacement(self, x) -> np.ndarray:
+        """Bridge deflection at positions ``x`` (m) over time: ``(n + 1, *x.shape)``, m.
+
+        Available for single (unbatched) runs, which keep the modal coordinates.
+        """
+        if self._modal is None:
+            raise ValueError("bridge_displacement needs the modal history, which batched "
+                             "runs do not keep; request 'bridge@X' outputs instead")
+        x = np.asarray(x, dtype=float)
+        if np.any((x < 0) | (x > self.problem.bridge.length)):
+            raise ValueError(f"x must lie on the span [0, {self.problem.bridge.length:g}] m")
+        phi = self.problem.bridge_modal_values(x)  # (*x.shape, n_modes)
+        return np.tensordot(self._modal, phi, axes=([1], [-1]))
+
+
+def evaluate_profile(problem: Problem, profile) -> np.ndarray:
+    """Irregularity at the contact points, ``(n + 1, n_axles)`` or ``(S, n + 1, n_axles)``, m.
+
+    ``profile`` is None (smooth deck), a callable ``r(x)`` accepting an array of
+    positions in metres (returning the same shape, or a leading batch axis), or an
+    array of those values already.
+    """
+    x = problem.axle_positions
+    if profile is None:
+        return np.zeros(x.shape)
+    if callable(profile):
+        try:
+            r = profile(x.copy())
+        except Exception as exc:  # a user callable: report what went wrong, and where
+            raise ValueError(f"profile(x) raised {type(exc).__name__}: {exc}") from exc
+    else:
+        r = profile
+    r = np.asarray(r, dtype=float)
+    if r.shape != x.shape and r.shape[1:] != x.shape:
+        raise ValueError(f"profile must give r(x) with the shape of x {x.shape} (or with a "
+                         f"leading sample axis), got shape {r.shape}")
+    if not np.all(np.isfinite(r)):
+        raise ValueError("profile returned NaN or inf; r(x) must be finite for all x "
+                         f"in [{x.min():.3g}, {x.max():.3g}] m")
+    return r
+
+
+class _Recorder:
+    """Collects the requested responses at every step, for a batch of S samples."""
+
+    def __init__(self, problem: Problem, specs: tuple[OutputSpec, ...], n_samples: int):
+        n1, na = problem.n_steps + 1, problem.vehicle.n_axles
+        self.specs = specs
+        self.vehicle_idx = {o: [s.index for s in specs if s.kind == "vehicle" and s.order == o]
+                            for o in range(3)}
+        self.bridge_x = {o: [s.x for s in specs if s.kind == "bridge" and s.order == o]
+                         for o in range(3)}
+        self.bridge_phi = {o: problem.bridge_modal_values(np.array(xs)).T
+                           for o, xs in self.bridge_x.items() if xs}
+        self.veh = {o: np.zeros((n_samples, n1, len(i))) for o, i in self.vehicle_idx.items() if i}
+        self.bri = {o: np.zeros((n_samples, n1, len(x))) for o, x in self.bridge_x.items() if x}
+        self.force = np.zeros((n_samples, n1, na))
+
+    def vehicle(self, j, states):
+        for o, arr in self.veh.items():
+            arr[:, j] = states[o][:, self.vehicle_idx[o]]
+
+    def bridge(self, j, states):
+        for o, arr in self.bri.items():
+            arr[:, j] = states[o] @ self.bridge_phi[o]
+
+    def histories(self, squeeze: bool) -> dict[str, np.ndarray]:
+        out = {}
+        counters = {("vehicle", o): 0 for o in range(3)} | {("bridge", o): 0 for o in range(3)}
+        for s in self.specs:
+            if s.kind == "contact":
+                h = self.force
+            else:
+                key = (s.kind, s.order)
+                store = self.veh if s.kind == "vehicle" else self.bri
+                h = store[s.order][:, :, counters[key]]
+                counters[key] += 1
+            out[s.name] = h[0] if squeeze else h
+        return out
+
+
+def _direct(problem: Problem, r: np.ndarray, rec: _Recorder, keep_modal: bool):
+    """Monolithic time-varying solve: a compatibility system per step."""
+    veh, bri = problem.vehicle_integrator, problem.bridge_integrator
+    vehicle, k = problem.vehicle, problem.contact_stiffness
+    phi = problem.contact_modes  # (n+1, na, m)
+    G = vehicle.axle_loads
+    wheel = list(vehicle.wheel_dofs)
+    S, n1, na = r.shape
+    # wheel displacement per unit contact force: W K̂_v⁻¹ L_v; bridge: Φc K̂_b⁻¹ Φcᵀ
+    Dv = veh.Khat_inv[np.ix_(wheel, wheel)]
+    Db = np.einsum("jam,m,jbm->jab", phi, bri.Khat_inv, phi)
+    system = np.eye(na) / k + Dv[None] + Db  # (n+1, na, na)
+    system_inv_T = np.linalg.inv(system).transpose(0, 2, 1)
+    gravity_u = np.einsum("jab,b->ja", Db, G)  # deflection response to G at t_j
+    veh_gain = veh.Khat_inv[:, wheel].T  # (na, n_dof): F @ veh_gain = K̂⁻¹ L F
+    y = np.zeros((S, vehicle.n_dof))
+    v, a = np.zeros_like(y), np.zeros_like(y)
+    q = np.zeros((S, problem.n_modes))
+    qd, qdd = np.zeros_like(q), np.zeros_like(q)
+    modal = np.zeros((n1, problem.n_modes)) if keep_modal else None
+    rec.vehicle(0, (y, v, a))
+    rec.bridge(0, (q, qd, qdd))
+    for j in range(1, n1):
+        y_pred = veh.predict(y, v, a)
+        q_pred = bri.predict(q, qd, qdd)
+        rhs = q_pred @ phi[j].T - gravity_u[j] + r[:, j] - y_pred[:, wheel]
+        F = rhs @ system_inv_T[j]
+        y_new = y_pred + F @ veh_gain
+        q_new = q_pred + ((-G - F) @ phi[j]) * bri.Khat_inv
+        v, a = veh.finish(y_new, y, v, a)
+        qd, qdd = bri.finish(q_new, q, qd, qdd)
+        y, q = y_new, q_new
+        rec.force[:, j] = F
+        rec.vehicle(j, (y, v, a))
+        rec.bridge(j, (q, qd, qdd))
+        if keep_modal:
+            modal[j] = q[0]
+    return 1, 0.0, modal
+
+
+def _iteration(problem: Problem, r: np.ndarray, rec: _Recorder, keep_modal: bool,
+               tol: float, relaxation: float, max_sweeps: int):
+    """Whole-process inter-system iteration (Zhang & Xia 2013)."""
+    from .newmark import Newmark
+
+    vehicle, k = problem.vehicle, problem.contact_stiffness
+    wheel = list(vehicle.wheel_dofs)
+    # the vehicle on its contact springs over a prescribed rail: K + k L Lᵀ, load k L rail
+    veh = Newmark(vehicle.M, vehicle.C, vehicle.K + k * vehicle.L @ vehicle.L.T,
+                  problem.dt, problem.gamma, problem.beta)
+    bri = problem.bridge_integrator
+    phi = problem.contact_modes
+    G = vehicle.axle_loads
+    S, n1, na = r.shape
+    u = np.zeros_like(r)  # contact-point deflections; first sweep on a rigid bridge
+    F = np.zeros_like(r)
+    modal = np.zeros((n1, problem.n_modes)) if keep_modal else None
+    residual = np.inf
+    for sweep in range(1, max_sweeps + 1):
+        rail = u + r
+        y = np.zeros((S, vehicle.n_dof))
+        v, a = np.zeros_like(y), np.zeros_like(y)
+        rec.vehicle(0, (y, v, a))
+        load = np.zeros_like(y)
+        for j in range(1, n1):
+            load[:, wheel] = k * rail[:, j]
+            y, v, a = veh.step(y, v, a, load)
+            F[:, j] = k * (rail[:, j] - y[:, wheel])
+            rec.vehicle(j, (y, v, a))
+        q = np.zeros((S, problem.n_modes))
+        qd, qdd = np.zeros_like(q), np.zeros_like(q)
+        u_new = np.zeros_like(u)
+        rec.bridge(0, (q, qd, qdd))
+        for j in range(1, n1):
+            q, qd, qdd = bri.step(q, qd, qdd, (-G - F[:, j]) @ phi[j])
+            u_new[:, j] = q @ phi[j].T
+            rec.bridge(j, (q, qd, qdd))
+            if keep_modal:
+                modal[j] = q[0]
+        change = np.sqrt(((u_new - u) ** 2).sum(axis=(1, 2)))
+        scale = np.sqrt((u_new**2).sum(axis=(1, 2)))
+        residual = float(np.max(change / np.where(scale > 0, scale, 1.0)))
+        u = u + relaxation * (u_new - u)
+        if residual < tol:
+            break
+    else:
+        raise RuntimeError(f"whole-process iteration did not converge in {max_sweeps} sweeps "
+                           f"(relative change {residual:.2e} > tol {tol:.1e}); try a "
+                           f"relaxation factor < 1 or solver='direct'")
+    rec.force[:] = F
+    return sweep, residual, modal
+
+
+def simulate(problem: Problem, profile: Callable | np.ndarray | None = None,
+             solver: str = "iteration", outputs: Iterable[str] | None = None,
+             tol: float = 1e-10, relaxation: float = 1.0, max_sweeps: int = 100
+             ) -> SimulationResult:
+    """Run one crossing (or a batch of crossings) of ``problem``.
+
+    Parameters
+    ----------
+    problem : Problem
+    profile : callable r(x), array or None
+        Deck irregularity in metres at positions x (m); a callable returning a leading
+        sample axis (such as :class:`vbi.IrregularitySamples`) runs a batch. None: smooth.
+    solver : {"iteration", "direct"}
+    outputs : iterable of str, optional
+        Response names (see :mod:`vbi.outputs`); default every DOF, its acceleration, the
+        body aliases, mid-span deflection and acceleration, and the contact forces.
+    tol : float
+        Iteration only: relative change of the contact-point deflections at which to stop.
+    relaxation : float
+        Iteration only: under-relaxation factor in (0, 1] (1: none).
+    max_sweeps : int
+        Iteration only: RuntimeError if not converged after this many sweeps.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    if not isinstance(problem, Problem):
+        raise ValueError(f"problem must be a vbi.Problem, got {type(problem).__name__}")
+    choice("solver", solver, SOLVERS)
+    positive("tol", tol)
+    if not 0 < relaxation <= 1:
+        raise ValueError(f"relaxation must be in (0, 1], got {relaxation!r}")
+    integer_at_least("max_sweeps", max_sweeps, 1)
+    specs = parse_outputs(problem, outputs)
+    r = evaluate_profile(problem, profile)
+    squeeze = r.ndim == 2
+    r3 = r[None] if squeeze else r
+    rec = _Recorder(problem, specs, r3.shape[0])
+    if solver == "direct":
+        sweeps, residual, modal = _direct(problem, r3, rec, keep_modal=squeeze)
+    else:
+        sweeps, residual, modal = _iteration(problem, r3, rec, squeeze, tol, relaxation, max_sweeps)
+    return SimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver,
+                            sweeps=sweeps, residual=residual, problem=problem, _modal=modal)

@@ -1,0 +1,571 @@
+"""Random deck irregularity of the bridge (paper Eq. 56).
+
+The irregularity :math:`r(x)` (metres, upward positive) is modelled as a homogeneous,
+zero-mean Gaussian random field along the deck coordinate :math:`x` (m) with the
+two-sided power spectral density of Eq. 56 (SI units throughout)
+
+.. math::
+
+    S(\\omega) = \\frac{1}{\\pi}\\,
+        \\frac{4\\gamma\\beta\\chi\\,\\omega_0^2}
+              {(\\omega_0^2-\\omega^2)^2 + 4\\beta^2\\omega^2},
+    \\qquad \\omega_0^2 = \\beta^2 + \\chi^2,
+
+with the spatial frequency :math:`\\omega` in rad/m and :math:`S` in m^2·m/rad, so that
+:math:`\\operatorname{Var} r = \\int_{-\\infty}^{\\infty} S(\\omega)\\,d\\omega`.
+Its correlation function is, in closed form,
+
+.. math::
+
+    R(\\tau) = E[r(x)\\,r(x+\\tau)]
+             = \\int_{-\\infty}^{\\infty} S(\\omega)\\cos(\\omega\\tau)\\,d\\omega
+             = 2\\gamma\\chi\\, e^{-\\beta|\\tau|}
+               \\Big(\\cos\\chi\\tau + \\frac{\\beta}{\\chi}\\sin\\chi|\\tau|\\Big),
+
+hence :math:`\\operatorname{Var} r = R(0) = 2\\gamma\\chi`.  With the paper's values
+(:math:`\\beta = 0.1` rad/m, :math:`\\chi = 0.3` rad/m, :math:`\\gamma = 1` cm^2·m/rad
+:math:`= 10^{-4}` m^2·m/rad) the standard deviation is about 7.75 mm.  The samples are
+band limited to :math:`|\\omega| < \\omega_{max}` (10 rad/m), which removes a fraction
+of about :math:`4\\cdot 10^{-6}` of the variance (:attr:`Irregularity.band_variance`).
+
+Samples are generated with the spectral representation method (Shinozuka & Deodatis),
+see :meth:`Irregularity.sample` and :class:`IrregularitySamples`.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Irregularity", "IrregularitySamples"]
+
+#: Default number of frequencies of the spectral representation.
+DEFAULT_N_FREQUENCIES = 4096
+#: Smallest number of frequencies accepted by :meth:`Irregularity.sample`.
+MIN_N_FREQUENCIES = 16
+
+# Size (bytes) of the largest temporary array built by the evaluation routines.
+_CHUNK_BYTES = 1 << 26  # 64 MB; a few such temporaries stay well below 256 MB
+# Largest FFT length used by :meth:`IrregularitySamples.on_grid` (one complex row = 256 MB).
+_MAX_FFT_LENGTH = 1 << 24
+# Relative tolerance for "omega_k * dx * N / (2 pi) is an integer" (a few hundred ulps).
+_FFT_INTEGER_RTOL = 1e-13
+
+_PARAMETER_UNITS = {
+    "beta": "rad/m",
+    "chi": "rad/m",
+    "gamma": "m^2*m/rad",
+    "omega_max": "rad/m",
+}
+
+
+def _positive_finite(name: str, value: object, unit: str) -> float:
+    """Return ``value`` as a float, or raise ValueError unless finite and > 0."""
+    message = f"{name} must be a finite number > 0 ({unit}), got {value!r}"
+    if isinstance(value, bool):
+        raise ValueError(message)
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ValueError(message) from None
+    if not (math.isfinite(number) and number > 0.0):
+        raise ValueError(message)
+    return number
+
+
+def _integer_at_least(name: str, value: object, minimum: int) -> int:
+    """Return ``value`` as an int, or raise ValueError unless it is an integer >= minimum."""
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, numbers.Integral)
+        or int(value) < minimum
+    ):
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def _readonly(array: NDArray) -> NDArray:
+    """A read-only view of ``array`` (the caller's array itself is left writeable)."""
+    view = array.view()
+    view.flags.writeable = False
+    return view
+
+
+@dataclass(frozen=True)
+class Irregularity:
+    """Spectrum of the random deck irregularity, paper Eq. 56 (SI units).
+
+    Parameters
+    ----------
+    beta : float, default 0.1
+        PSD parameter :math:`\\beta` of Eq. 56 (rad/m); decay rate of the correlation.
+    chi : float, default 0.3
+        PSD parameter :math:`\\chi` of Eq. 56 (rad/m); oscillation wavenumber of the
+        correlation.
+    gamma : float, default 1e-4
+        PSD intensity :math:`\\gamma` of Eq. 56 (m^2·m/rad); the paper prints
+        1 cm^2·m/rad.
+    omega_max : float, default 10.0
+        Band limit (rad/m): samples contain only frequencies :math:`|\\omega| \\le
+        \\omega_{max}`.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not a finite number > 0; the message names the parameter.
+
+    Notes
+    -----
+    :meth:`psd`, :meth:`correlation` and :attr:`variance` describe the model of Eq. 56
+    on the whole real line; the generated samples follow the band-limited spectrum
+    :math:`S(\\omega)\\,\\mathbf{1}\\{|\\omega|\\le\\omega_{max}\\}`, whose variance is
+    :attr:`band_variance` (and whose correlation differs from :meth:`correlation` by
+    at most ``variance - band_variance``).
+    """
+
+    beta: float = 0.1
+    chi: float = 0.3
+    gamma: float = 1e-4
+    omega_max: float = 10.0
+
+    def __post_init__(self) -> None:
+        for name, unit in _PARAMETER_UNITS.items():
+            object.__setattr__(self, name, _positive_finite(name, getattr(self, name), unit))
+
+    # ------------------------------------------------------------------ spectrum
+    @property
+    def omega0_squared(self) -> float:
+        """:math:`\\omega_0^2 = \\beta^2 + \\chi^2` of Eq. 56 (rad^2/m^2)."""
+        return self.beta**2 + self.chi**2
+
+    def psd(self, omega: ArrayLike) -> NDArray[np.float64]:
+        """Two-sided power spectral density :math:`S(\\omega)` of Eq. 56.
+
+        Parameters
+        ----------
+        omega : array_like, any shape
+            Spatial frequency (rad/m); negative values allowed (:math:`S` is even).
+
+        Returns
+        -------
+        ndarray of float, same shape as ``omega``
+            :math:`S(\\omega)` in m^2·m/rad (a 0-d array for scalar input).  The
+            one-sided density is :math:`G(\\omega) = 2S(\\omega)`, :math:`\\omega \\ge 0`.
+
+        Notes
+        -----
+        The denominator is evaluated in the factorised form
+        :math:`(\\omega_0^2-\\omega^2)^2 + 4\\beta^2\\omega^2
+        = ((\\omega+\\chi)^2+\\beta^2)((\\omega-\\chi)^2+\\beta^2)`, which has no
+        cancellation.  The input is not modified.
+        """
+        w = np.asarray(omega, dtype=np.float64)
+        b, c = self.beta, self.chi
+        numerator = 4.0 * self.gamma * b * c * self.omega0_squared / math.pi
+        denominator = ((w + c) ** 2 + b * b) * ((w - c) ** 2 + b * b)
+        return np.asarray(numerator / denominator)
+
+    def correlation(self, tau: ArrayLike) -> NDArray[np.float64]:
+        """Correlation function :math:`R(\\tau) = E[r(x)\\,r(x+\\tau)]` (closed form).
+
+        :math:`R(\\tau) = 2\\gamma\\chi\\,e^{-\\beta|\\tau|}\\,(\\cos\\chi\\tau +
+        (\\beta/\\chi)\\sin\\chi|\\tau|)`, the Fourier transform of :meth:`psd`.
+
+        Parameters
+        ----------
+        tau : array_like, any shape
+            Separation (m).
+
+        Returns
+        -------
+        ndarray of float, same shape as ``tau``
+            :math:`R(\\tau)` in m^2 (a 0-d array for scalar input).
+        """
+        t = np.abs(np.asarray(tau, dtype=np.float64))
+        b, c = self.beta, self.chi
+        return np.asarray(
+            2.0 * self.gamma * c * np.exp(-b * t) * (np.cos(c * t) + (b / c) * np.sin(c * t))
+        )
+
+    @property
+    def variance(self) -> float:
+        """Variance of :math:`r` over the whole line, :math:`R(0) = 2\\gamma\\chi` (m^2)."""
+        return 2.0 * self.gamma * self.chi
+
+    @property
+    def std(self) -> float:
+        """Standard deviation :math:`\\sqrt{2\\gamma\\chi}` (m)."""
+        return math.sqrt(self.variance)
+
+    @property
+    def band_variance(self) -> float:
+        """Variance in the band, :math:`\\int_{-\\omega_{max}}^{\\omega_{max}} S\\,d\\omega` (m^2).
+
+        Closed form (partial fractions of Eq. 56), with :math:`W = \\omega_{max}`:
+
+        .. math::
+
+            \\frac{\\gamma}{\\pi}\\Big[\\beta\\ln\\frac{(W+\\chi)^2+\\beta^2}{(W-\\chi)^2+\\beta^2}
+            + 2\\chi\\Big(\\arctan\\frac{W+\\chi}{\\beta}
+            + \\arctan\\frac{W-\\chi}{\\beta}\\Big)\\Big],
+
+        which tends to :attr:`variance` as :math:`W\\to\\infty`.
+        """
+        b, c, w = self.beta, self.chi, self.omega_max
+        log_term = b * math.log1p(4.0 * w * c / ((w - c) ** 2 + b * b))  # ln(D(W+)/D(W-))
+        atan_term = 2.0 * c * (math.atan((w + c) / b) + math.atan((w - c) / b))
+        return self.gamma / math.pi * (log_term + atan_term)
+
+    def covariance(self, x1: ArrayLike, x2: ArrayLike | None = None) -> NDArray[np.float64]:
+        """Covariance matrix :math:`R(x_{1,i} - x_{2,j})` (m^2).
+
+        Parameters
+        ----------
+        x1 : array_like, shape (n1,)
+            Positions (m); a scalar counts as one position.
+        x2 : array_like, shape (n2,), optional
+            Positions (m); defaults to ``x1``.
+
+        Returns
+        -------
+        ndarray, shape (n1, n2)
+        """
+        a = np.atleast_1d(np.asarray(x1, dtype=np.float64))
+        b = a if x2 is None else np.atleast_1d(np.asarray(x2, dtype=np.float64))
+        if a.ndim != 1 or b.ndim != 1:
+            raise ValueError("covariance expects one-dimensional position arrays x1, x2")
+        return self.correlation(a[:, None] - b[None, :])
+
+    # ------------------------------------------------------------------ sampling
+    def sample(
+        self,
+        n_samples: int,
+        seed: int | np.random.Generator | np.random.SeedSequence | None,
+        n_frequencies: int | None = None,
+        period: float | None = None,
+    ) -> IrregularitySamples:
+        """Draw sample functions by the spectral representation method.
+
+        Each sample is (Shinozuka & Deodatis)
+
+        .. math::
+
+            r(x) = \\sum_{k=1}^{K} a_k \\cos(\\omega_k x + \\varphi_k), \\qquad
+            \\omega_k = k\\,\\Delta\\omega, \\qquad
+            a_k = \\sqrt{2\\,G(\\omega_k)\\,\\Delta\\omega} = \\sqrt{4\\,S(\\omega_k)\\,\\Delta\\omega},
+
+        with independent phases :math:`\\varphi_k \\sim U[0, 2\\pi)`.  The frequencies are
+        the right end points ``k * d_omega`` (not midpoints) of a grid over
+        :math:`(0, \\omega_{max}]`, so every sample is exactly periodic with period
+        :math:`2\\pi/\\Delta\\omega`; this period must exceed the length of road used.
+        The samples are zero-mean and asymptotically Gaussian (central limit theorem in
+        K), with variance :math:`\\sum_k a_k^2/2` (:attr:`IrregularitySamples.variance`),
+        a Riemann sum of :attr:`band_variance` (relative difference about 1.5e-3 for the
+        defaults).
+
+        Parameters
+        ----------
+        n_samples : int
+            Number of sample functions S (>= 1).
+        seed : int, numpy.random.Generator, numpy.random.SeedSequence or None
+            Passed to :func:`numpy.random.default_rng`; the same integer seed gives the
+            same samples bit for bit (a Generator is advanced).
+        n_frequencies : int, optional
+            Number of frequencies K (>= 16), :math:`\\Delta\\omega = \\omega_{max}/K`.
+            Default 4096 (period :math:`2\\pi K/\\omega_{max}` ≈ 2573 m).  Give either
+            ``n_frequencies`` or ``period``, not both.
+        period : float, optional
+            Period of the samples (m): :math:`\\Delta\\omega = 2\\pi/\\text{period}` and
+            :math:`K = \\lfloor \\omega_{max}\\,\\text{period}/2\\pi \\rfloor` (must be
+            >= 16).  With ``period = N * dx`` for an integer N,
+            :meth:`IrregularitySamples.on_grid` with spacing ``dx`` uses the FFT.
+
+        Returns
+        -------
+        IrregularitySamples
+            ``omega`` (K,), ``amplitude`` (K,), ``phase`` (S, K).
+
+        Raises
+        ------
+        ValueError
+            For invalid ``n_samples``, ``n_frequencies`` or ``period``, or when both
+            ``n_frequencies`` and ``period`` are given.
+        """
+        n_samples = _integer_at_least("n_samples", n_samples, 1)
+        if period is None:
+            k_max = DEFAULT_N_FREQUENCIES if n_frequencies is None else n_frequencies
+            k_max = _integer_at_least("n_frequencies", k_max, MIN_N_FREQUENCIES)
+            d_omega = self.omega_max / k_max
+        else:
+            if n_frequencies is not None:
+                raise ValueError(
+                    "give either n_frequencies or period, not both "
+                    "(with period, K = floor(omega_max * period / (2 pi)))"
+                )
+            period = _positive_finite("period", period, "m")
+            d_omega = 2.0 * math.pi / period
+            k_max = int(math.floor(self.omega_max / d_omega * (1.0 + 1e-12)))
+            if k_max < MIN_N_FREQUENCIES:
+                raise ValueError(
+                    f"period must give at least {MIN_N_FREQUENCIES} frequencies "
+                    f"(period >= {2 * math.pi * MIN_N_FREQUENCIES / self.omega_max:.6g} m "
+                    f"for omega_max = {self.omega_max:g} rad/m), got {period!r}"
+                )
+        rng = np.random.default_rng(seed)
+        omega = d_omega * np.arange(1, k_max + 1, dtype=np.float64)
+        amplitude = np.sqrt(4.0 * self.psd(omega) * d_omega)
+        phase = rng.uniform(0.0, 2.0 * math.pi, size=(n_samples, k_max))
+        return IrregularitySamples(omega=omega, amplitude=amplitude, phase=phase)
+
+
+@dataclass(frozen=True, eq=False)
+class IrregularitySamples:
+    """Sample functions :math:`r(x) = \\sum_k a_k\\cos(\\omega_k x + \\varphi_k)` (m).
+
+    Usually created by :meth:`Irregularity.sample`.  The arrays are stored as read-only
+    views.
+
+    Parameters
+    ----------
+    omega : ndarray, shape (K,)
+        Frequencies :math:`\\omega_k` (rad/m).
+    amplitude : ndarray, shape (K,)
+        Amplitudes :math:`a_k` (m).
+    phase : ndarray, shape (S, K)
+        Phases :math:`\\varphi_{s,k}` (rad), one row per sample function.
+    squeeze : bool, default False
+        Set by ``samples[i]`` with an integer ``i`` (then S = 1): evaluation results
+        drop the leading sample axis, e.g. ``samples[i](x)`` has shape ``x.shape``.
+    """
+
+    omega: NDArray[np.float64]
+    amplitude: NDArray[np.float64]
+    phase: NDArray[np.float64]
+    squeeze: bool = field(default=False)
+
+    def __post_init__(self) -> None:
+        omega = np.asarray(self.omega, dtype=np.float64)
+        amplitude = np.asarray(self.amplitude, dtype=np.float64)
+        phase = np.asarray(self.phase, dtype=np.float64)
+        if omega.ndim != 1 or amplitude.shape != omega.shape:
+            raise ValueError(
+                f"omega and amplitude must be 1-D of equal length, got shapes "
+                f"{omega.shape} and {amplitude.shape}"
+            )
+        if phase.ndim != 2 or phase.shape[1] != omega.shape[0]:
+            raise ValueError(
+                f"phase must have shape (n_samples, {omega.shape[0]}), got {phase.shape}"
+            )
+        if self.squeeze and phase.shape[0] != 1:
+            raise ValueError("squeeze=True requires exactly one sample")
+        object.__setattr__(self, "omega", _readonly(omega))
+        object.__setattr__(self, "amplitude", _readonly(amplitude))
+        object.__setattr__(self, "phase", _readonly(phase))
+        object.__setattr__(self, "squeeze", bool(self.squeeze))
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def n_samples(self) -> int:
+        """Number of sample functions S."""
+        return int(self.phase.shape[0])
+
+    @property
+    def n_frequencies(self) -> int:
+        """Number of frequencies K."""
+        return int(self.omega.shape[0])
+
+    @property
+    def variance(self) -> float:
+        """Ensemble variance of the discretised field, :math:`\\sum_k a_k^2/2` (m^2)."""
+        return float(0.5 * np.sum(self.amplitude**2))
+
+    def __len__(self) -> int:
+        return self.n_samples
+
+    def __getitem__(self, index: int | slice | ArrayLike) -> IrregularitySamples:
+        """Select sample functions.
+
+        An integer gives a single sample with ``squeeze=True`` (its evaluations have no
+        sample axis); a slice or an index array keeps the sample axis.
+        """
+        if isinstance(index, numbers.Integral) and not isinstance(index, bool):
+            row = self.phase[int(index)]  # raises IndexError when out of range
+            return IrregularitySamples(self.omega, self.amplitude, row[None, :], squeeze=True)
+        rows = self.phase[index]
+        if rows.ndim != 2:
+            raise IndexError("samples can be indexed by an int, a slice or a 1-D index array")
+        return IrregularitySamples(self.omega, self.amplitude, rows)
+
+    def _finish(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
+        return values[0] if self.squeeze else values
+
+    # ------------------------------------------------------------------ evaluation
+    def __call__(self, x: ArrayLike) -> NDArray[np.float64]:
+        """Evaluate the sample functions exactly at arbitrary positions.
+
+        Uses :math:`a\\cos(\\omega x+\\varphi) = a\\cos\\varphi\\cos\\omega x
+        - a\\sin\\varphi\\sin\\omega x`: the (S, 2K) coefficient matrix times the (2K, P)
+        basis :math:`[\\cos\\omega_k x_p; \\sin\\omega_k x_p]`, one BLAS product per
+        chunk of points (temporaries of at most about 64 MB each).
+
+        Parameters
+        ----------
+        x : array_like, any shape
+            Positions (m); not modified.
+
+        Returns
+        -------
+        ndarray, shape (S, *x.shape), or x.shape for a single sample ``samples[i]``
+            Irregularity (m).
+        """
+        xa = np.asarray(x, dtype=np.float64)
+        points = xa.reshape(-1)
+        n_s, n_k, n_p = self.n_samples, self.n_frequencies, points.size
+        out = np.empty((n_s, n_p), dtype=np.float64)
+        if n_p == 0 or n_s == 0:
+            return self._finish(out.reshape((n_s, *xa.shape)))
+        if n_k == 0:
+            out.fill(0.0)
+            return self._finish(out.reshape((n_s, *xa.shape)))
+
+        # Sample chunks: the (S_c, 2K) coefficient block stays below the budget.
+        s_chunk = max(1, _CHUNK_BYTES // (16 * n_k))
+        # Point chunks: the (2K, P_c) basis and the (S_c, P_c) result stay below it.
+        p_chunk = max(1, _CHUNK_BYTES // (8 * max(2 * n_k, min(n_s, s_chunk))))
+        coefficients = None
+        if s_chunk >= n_s:
+            coefficients = self._coefficients(slice(0, n_s))
+        for s0 in range(0, n_s, s_chunk):
+            s1 = min(n_s, s0 + s_chunk)
+            coef = coefficients if coefficients is not None else self._coefficients(
+                slice(s0, s1)
+            )
+            for p0 in range(0, n_p, p_chunk):
+                p1 = min(n_p, p0 + p_chunk)
+                arg = np.multiply.outer(self.omega, points[p0:p1])  # (K, P_c)
+                basis = np.empty((2 * n_k, p1 - p0), dtype=np.float64)
+                np.cos(arg, out=basis[:n_k])
+                np.sin(arg, out=basis[n_k:])
+                del arg
+                np.matmul(coef, basis, out=out[s0:s1, p0:p1])
+        return self._finish(out.reshape((n_s, *xa.shape)))
+
+    def _coefficients(self, rows: slice) -> NDArray[np.float64]:
+        """[a cos(phi), -a sin(phi)] for the sample rows, shape (S_c, 2K)."""
+        phi = self.phase[rows]
+        n_k = self.n_frequencies
+        coef = np.empty((phi.shape[0], 2 * n_k), dtype=np.float64)
+        np.multiply(np.cos(phi), self.amplitude, out=coef[:, :n_k])
+        np.multiply(np.sin(phi), -self.amplitude, out=coef[:, n_k:])
+        return coef
+
+    def fft_length(self, dx: float) -> int | None:
+        """FFT length N for grid spacing ``dx`` if the FFT path of :meth:`on_grid` applies.
+
+        The FFT path needs every :math:`\\omega_k\\,dx\\,N/2\\pi` to be an integer
+        (to a relative 1e-13), i.e. :math:`e^{i\\omega_k m\\,dx}` is N-periodic in m.
+        With ``Irregularity.sample(..., period=N * dx)`` this holds.  Returns None
+        otherwise (or when N would exceed 2**24).
+        """
+        dx = _positive_finite("dx", dx, "m")
+        if self.n_frequencies == 0 or not self.omega[0] > 0.0:
+            return None
+        ratio = 2.0 * math.pi / (float(self.omega[0]) * dx)
+        if not math.isfinite(ratio) or ratio > _MAX_FFT_LENGTH + 0.5:
+            return None
+        n_fft = int(round(ratio))
+        if n_fft < 1:
+            return None
+        q = self.omega * (dx * n_fft / (2.0 * math.pi))
+        if np.all(np.abs(q - np.rint(q)) <= _FFT_INTEGER_RTOL * np.maximum(1.0, np.abs(q))):
+            return n_fft
+        return None
+
+    def on_grid(
+        self, x0: float, dx: float, n_points: int, *, method: str = "auto"
+    ) -> NDArray[np.float64]:
+        """Evaluate the samples on the uniform grid :math:`x_m = x_0 + m\\,dx`.
+
+        FFT path (``method="auto"`` when :meth:`fft_length` gives N, or ``"fft"``):
+        with :math:`\\omega_k\\,dx = 2\\pi q_k/N` for integers :math:`q_k`,
+
+        .. math::
+
+            r(x_0 + m\\,dx) = \\operatorname{Re}\\sum_{b=0}^{N-1} C_b\\,e^{2\\pi i b m/N},
+            \\qquad C_b = \\sum_{q_k \\equiv b \\ (\\mathrm{mod}\\ N)}
+                          a_k e^{i(\\omega_k x_0 + \\varphi_k)},
+
+        evaluated by one FFT of length N per sample (chunked over samples) and
+        periodically extended when ``n_points > N``.  Folding the frequencies into bins
+        :math:`q_k \\bmod N` is exact at the grid points even above the grid's Nyquist
+        frequency :math:`\\pi/dx` (aliasing is exact there), so the FFT path agrees with
+        :meth:`__call__` to rounding.  Otherwise (``"direct"``, or ``"auto"`` when the FFT
+        path does not apply) the exact matrix product of :meth:`__call__` is used.
+
+        Parameters
+        ----------
+        x0 : float
+            First grid point (m).
+        dx : float
+            Grid spacing (m), > 0.
+        n_points : int
+            Number of grid points (>= 1).
+        method : {"auto", "fft", "direct"}, keyword-only
+            ``"fft"`` raises ValueError when the FFT path does not apply.
+
+        Returns
+        -------
+        ndarray, shape (S, n_points), or (n_points,) for a single sample ``samples[i]``
+            Irregularity (m).
+        """
+        if not math.isfinite(float(x0)):
+            raise ValueError(f"x0 must be a finite number (m), got {x0!r}")
+        x0 = float(x0)
+        dx = _positive_finite("dx", dx, "m")
+        n_points = _integer_at_least("n_points", n_points, 1)
+        if method not in ("auto", "fft", "direct"):
+            raise ValueError(f"method must be 'auto', 'fft' or 'direct', got {method!r}")
+        n_fft = None if method == "direct" else self.fft_length(dx)
+        if n_fft is None:
+            if method == "fft":
+                raise ValueError(
+                    "the FFT path needs omega_k * dx * N / (2 pi) integer for some N; "
+                    "draw the samples with Irregularity.sample(..., period=N * dx)"
+                )
+            return self(x0 + dx * np.arange(n_points, dtype=np.float64))
+        return self._finish(self._on_grid_fft(x0, dx, n_points, n_fft))
+
+    def _on_grid_fft(self, x0: float, dx: float, n_points: int, n_fft: int) -> NDArray:
+        n_s = self.n_samples
+        q = np.rint(self.omega * (dx * n_fft / (2.0 * math.pi))).astype(np.int64)
+        bins = np.mod(q, n_fft)
+        order = np.argsort(bins, kind="stable")
+        sorted_bins = bins[order]
+        starts = np.flatnonzero(np.r_[True, np.diff(sorted_bins) != 0])
+        unique_bins = sorted_bins[starts]
+        folded = starts.size != bins.size  # some frequencies share a bin
+        shift = self.omega * x0  # exact x0 phase, (K,)
+
+        if n_points <= n_fft:
+            take: slice | NDArray = slice(0, n_points)
+        else:
+            take = np.arange(n_points) % n_fft
+        out = np.empty((n_s, n_points), dtype=np.float64)
+        s_chunk = max(1, _CHUNK_BYTES // (16 * max(n_fft, self.n_frequencies)))
+        for s0 in range(0, n_s, s_chunk):
+            s1 = min(n_s, s0 + s_chunk)
+            c = self.amplitude * np.exp(1j * (shift + self.phase[s0:s1]))  # (S_c, K)
+            spectrum = np.zeros((s1 - s0, n_fft), dtype=np.complex128)
+            if folded:
+                spectrum[:, unique_bins] = np.add.reduceat(c[:, order], starts, axis=1)
+            else:
+                spectrum[:, bins] = c
+            del c
+            # Re sum_b C_b e^{+2 pi i b m / N} = Re fft(conj(C))[m]
+            values = np.fft.fft(np.conj(spectrum, out=spectrum), axis=-1).real
+            out[s0:s1] = values[:, take]
+        return out

@@ -1,0 +1,203 @@
+"""Numeric vehicle models: the lambdified 10-DOF rail vehicle, or any user vehicle.
+
+A :class:`VehicleModel` is the data the coupled solvers need and nothing more:
+``M, C, K`` (Eq. 13), which DOF each axle's contact force acts on (the columns of the
+position matrix L_v), where the axles are and what static load each puts on the deck.
+:func:`vehicle_model` lambdifies the SymPy derivation of :mod:`vbi.symbolic` once per
+model and evaluates it for a parameter set.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from functools import lru_cache
+from types import MappingProxyType
+
+import numpy as np
+import sympy as sm
+
+from ._validation import finite_array, nonnegative, positive
+from .parameters import PAPER, VEHICLE_PARAMETER_NAMES
+from .symbolic import MODELS, derive_vehicle
+
+__all__ = ["VehicleModel", "vehicle_model", "RAIL_VEHICLE_ALIASES"]
+
+#: Readable output names of the rail vehicle's car body DOFs.
+RAIL_VEHICLE_ALIASES = MappingProxyType({"body_bounce": "Zc", "body_pitch": "beta_c"})
+
+
+class VehicleModel:
+    """A linear vehicle: ``M ÿ + C ẏ + K y = L_v F`` (Eq. 13), ``F`` upward on the wheels.
+
+    Parameters
+    ----------
+    M, C, K : (n, n) array_like
+        Mass, damping and stiffness matrices in SI units. M must be invertible; C and K
+        need not be symmetric (the simplified model's are not).
+    wheel_dofs : sequence of int or str, length n_axles
+        The DOF (index or name) that carries each axle's contact force.
+    axle_offsets : (n_axles,) array_like, m
+        Distance of each axle behind the front of the vehicle (>= 0); axle i is at
+        ``x_i = v t − axle_offsets[i]``.
+    axle_loads : (n_axles,) array_like, N
+        Static load each axle puts on the deck (G of Eq. 17), >= 0.
+    dof_names : sequence of str, length n
+        Names of the DOFs; outputs are named after them.
+    aliases : mapping str → str, optional
+        Extra output names for DOFs, e.g. ``{"body_bounce": "Zc"}``.
+    name : str
+        A label for plots and reports.
+
+    All arrays are copied and stored read-only: nothing passed in is mutated.
+    """
+
+    def __init__(
+        self,
+        M,
+        C,
+        K,
+        wheel_dofs: Sequence[int | str],
+        axle_offsets,
+        axle_loads,
+        dof_names: Sequence[str],
+        aliases: Mapping[str, str] | None = None,
+        name: str = "vehicle",
+    ):
+        M = finite_array("M", M, ndim=2)
+        n = M.shape[0]
+        if M.shape != (n, n) or n == 0:
+            raise ValueError(f"M must be a non-empty square matrix, got shape {M.shape}")
+        self.M = M
+        self.C = finite_array("C", C, shape=(n, n))
+        self.K = finite_array("K", K, shape=(n, n))
+        if np.any(np.diag(M) <= 0):
+            raise ValueError("M must have a positive diagonal (every DOF needs mass or inertia)")
+        if np.linalg.cond(M) > 1e12:
+            raise ValueError("M must be invertible (condition number below 1e12)")
+        names = tuple(str(s) for s in dof_names)
+        if len(names) != n or len(set(names)) != n:
+            raise ValueError(f"dof_names must be {n} distinct names, got {names!r}")
+        self.dof_names = names
+        wheel_idx = []
+        for w in wheel_dofs:
+            if isinstance(w, str):
+                if w not in names:
+                    raise ValueError(f"wheel_dofs: unknown DOF name {w!r}; DOFs are {names}")
+                wheel_idx.append(names.index(w))
+            elif isinstance(w, (int, np.integer)) and not isinstance(w, bool) and 0 <= w < n:
+                wheel_idx.append(int(w))
+            else:
+                raise ValueError(f"wheel_dofs entries must be DOF names or indices in [0, {n}), got {w!r}")
+        if not wheel_idx or len(set(wheel_idx)) != len(wheel_idx):
+            raise ValueError("wheel_dofs must name at least one DOF, each at most once")
+        self.wheel_dofs = tuple(wheel_idx)
+        n_axles = len(wheel_idx)
+        self.axle_offsets = finite_array("axle_offsets", axle_offsets, shape=(n_axles,))
+        for i, d in enumerate(self.axle_offsets):
+            nonnegative(f"axle_offsets[{i}]", float(d), "m")
+        self.axle_loads = finite_array("axle_loads", axle_loads, shape=(n_axles,))
+        for i, g in enumerate(self.axle_loads):
+            nonnegative(f"axle_loads[{i}]", float(g), "N")
+        aliases = dict(aliases or {})
+        for alias, target in aliases.items():
+            if target not in names:
+                raise ValueError(f"aliases: {alias!r} points to unknown DOF {target!r}")
+        self.aliases = MappingProxyType(aliases)
+        self.name = str(name)
+        L = np.zeros((n, n_axles))
+        L[list(self.wheel_dofs), np.arange(n_axles)] = 1.0
+        L.setflags(write=False)
+        self.L = L  #: (n, n_axles) position matrix L_v of Eq. 13
+
+    @property
+    def n_dof(self) -> int:
+        return self.M.shape[0]
+
+    @property
+    def n_axles(self) -> int:
+        return len(self.wheel_dofs)
+
+    @property
+    def length(self) -> float:
+        """Distance from the front to the rear axle, m."""
+        return float(self.axle_offsets.max())
+
+    def dof_index(self, name: str) -> int:
+        """Index of a DOF given its name or an alias."""
+        name = self.aliases.get(name, name)
+        try:
+            return self.dof_names.index(name)
+        except ValueError:
+            known = list(self.dof_names) + list(self.aliases)
+            raise ValueError(f"unknown vehicle DOF {name!r}; known: {known}") from None
+
+    def frequencies(self) -> np.ndarray:
+        """Undamped natural frequencies on rigid supports of the wheel DOFs' springs, Hz.
+
+        The vehicle alone (no contact springs) may have rigid-body modes; zero and
+        near-zero eigenvalues are returned as 0.
+        """
+        lam = np.linalg.eigvals(np.linalg.solve(self.M, self.K))
+        lam = np.sort(np.abs(lam.real))
+        return np.sqrt(lam) / (2 * np.pi)
+
+    def __repr__(self) -> str:
+        return (f"VehicleModel(name={self.name!r}, n_dof={self.n_dof}, n_axles={self.n_axles}, "
+                f"dofs={self.dof_names})")
+
+
+@lru_cache(maxsize=None)
+def _lambdified(model: str):
+    """Lambdify M, C, K of one model once (cached); arguments ordered by parameter name."""
+    d = derive_vehicle(model)
+    args = [d.symbols[name] for name in VEHICLE_PARAMETER_NAMES]
+    return sm.lambdify(args, (d.M, d.C, d.K), modules="numpy", cse=True)
+
+
+def vehicle_model(
+    model: str = "simplified",
+    params: Mapping[str, float] | None = None,
+    g: float | None = None,
+) -> VehicleModel:
+    """The 10-DOF rail vehicle of the paper as a numeric :class:`VehicleModel`.
+
+    Parameters
+    ----------
+    model : {"simplified", "conventional"}
+        Vehicle variant, see :func:`vbi.derive_vehicle`.
+    params : mapping, optional
+        Values (SI) for M_c, J_c, l_c, K_sz, C_sz, M_t, J_t, l_t, K_pz, C_pz, M_w; missing
+        keys take Table 1's values (``PAPER.group("vehicle")``). The mapping is not mutated.
+    g : float, optional
+        Gravitational acceleration, m/s² (default ``PAPER["g"]``, 9.81).
+
+    Returns
+    -------
+    VehicleModel
+        With ``axle_offsets = (0, 2 l_t, 2 l_c, 2 l_c + 2 l_t)`` (wheelset 1 leads) and every
+        axle load ``G = (M_c + 2 M_t + 4 M_w) g / 4`` (Eq. 17).
+    """
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    values = PAPER.group("vehicle")
+    if params is not None:
+        unknown = set(params) - set(VEHICLE_PARAMETER_NAMES)
+        if unknown:
+            raise ValueError(f"params: unknown vehicle parameter(s) {sorted(unknown)}; "
+                             f"allowed: {VEHICLE_PARAMETER_NAMES}")
+        values.update(params)
+    args = [positive(name, values[name]) for name in VEHICLE_PARAMETER_NAMES]
+    g = positive("g", PAPER["g"].value if g is None else g, "m/s^2")
+    M, C, K = (np.array(m, dtype=float) for m in _lambdified(model)(*args))
+    v = dict(zip(VEHICLE_PARAMETER_NAMES, args))
+    lc, lt = v["l_c"], v["l_t"]
+    G = (v["M_c"] + 2 * v["M_t"] + 4 * v["M_w"]) * g / 4
+    return VehicleModel(
+        M, C, K,
+        wheel_dofs=("Zw1", "Zw2", "Zw3", "Zw4"),
+        axle_offsets=(0.0, 2 * lt, 2 * lc, 2 * lc + 2 * lt),
+        axle_loads=(G, G, G, G),
+        dof_names=derive_vehicle(model).dofs,
+        aliases=RAIL_VEHICLE_ALIASES,
+        name=f"{model} rail vehicle",
+    )
