@@ -238,7 +238,7 @@ class Beam:
         """Deflection at ``x`` under downward point loads ``load`` (N) at ``x_load`` (m)."""
         Nl = self.shape_matrix(np.atleast_1d(x_load))
         f = -Nl.T @ finite_array("load", np.atleast_1d(load))
-        return self.shape_matrix(x) @ np.linalg.solve(self.K, f)
+        return self.shape_matrix(np.atleast_1d(x)) @ np.linalg.solve(self.K, f)
 
     def __repr__(self) -> str:
         return (f"Beam(length={self.length:g}, EI={self.EI:g}, mass_per_length="
