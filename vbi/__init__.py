@@ -11,9 +11,13 @@ SI units throughout (m, kg, s, N, rad); displacements upward positive.
 
 from .bridge import Beam, ModalBasis, Rayleigh
 from .coupled import SimulationResult, simulate
+from .etdm import ExplicitMap, etdm, etdm_memory_estimate, explicit_map
+from .irregularity import Irregularity, IrregularitySamples
+from .montecarlo import monte_carlo
 from .newmark import Newmark, NewmarkCoefficients, recursion_matrices
 from .parameters import PAPER, Parameter, ParameterSet
 from .problem import Problem, paper_problem
+from .statistics import Statistics
 from .symbolic import VEHICLE_DOFS, VehicleDerivation, derive_vehicle
 from .vehicle import VehicleModel, vehicle_model
 
@@ -27,4 +31,6 @@ __all__ = [
     "Newmark", "NewmarkCoefficients", "recursion_matrices",
     "Problem", "paper_problem",
     "simulate", "SimulationResult",
+    "Irregularity", "IrregularitySamples",
+    "etdm", "monte_carlo", "explicit_map", "ExplicitMap", "etdm_memory_estimate", "Statistics",
 ]

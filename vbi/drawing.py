@@ -93,12 +93,12 @@ LAYOUT = {
     "rail_height": 0.55,  # mean rail (irregular profile) height above the deck line
     "rail_amp": 0.12,  # amplitude of the drawn irregular profile
     "contact_len": 0.85,  # contact spring k_i: rail -> wheel bottom
-    "primary_len": 1.15,  # wheel top -> bogie frame bottom
-    "bogie_h": 0.50,
+    "primary_len": 1.45,  # wheel top -> bogie frame bottom
+    "bogie_h": 0.60,
     "bogie_overhang": 0.70,  # frame beyond the wheel centres
-    "secondary_len": 1.50,  # bogie top -> body bottom
-    "secondary_dx": 0.45,  # half distance spring <-> dashpot (secondary)
-    "primary_dx": 0.28,  # half distance spring <-> dashpot (primary)
+    "secondary_len": 1.70,  # bogie top -> body bottom
+    "secondary_dx": 0.62,  # half distance spring <-> dashpot (secondary)
+    "primary_dx": 0.25,  # half distance spring <-> dashpot (primary)
     "body_h": 3.0,
     "body_overhang": 1.6,  # body beyond the outer wheel centres
 }
@@ -141,9 +141,9 @@ def dashpot(ax, x, y0, y1, width=0.22, color=SUSP, lw=LW, **kw):
     ax.plot([x, x], [yp, y1], color=color, lw=lw, **kw)
 
 
-def wheel(ax, x, y, r, gid=None, label=None, fontsize=FS - 1):
+def wheel(ax, x, y, r, gid=None, label=None, fontsize=FS - 1, lw=LW):
     """Wheel: filled circle (``gid`` set) with a hub dot and an optional label."""
-    c = Circle((x, y), r, facecolor=FILL_WHEEL, edgecolor=INK, lw=LW, gid=gid, zorder=3)
+    c = Circle((x, y), r, facecolor=FILL_WHEEL, edgecolor=INK, lw=lw, gid=gid, zorder=3)
     ax.add_patch(c)
     ax.add_patch(Circle((x, y), 0.08 * r + 0.02, color=INK, zorder=4))
     if label:
@@ -253,11 +253,12 @@ def vehicle_geometry(params):
     )
 
 
-def _draw_vehicle_parts(ax, params, x0=0.0, y0=0.0, detail=True, rail=True):
+def _draw_vehicle_parts(ax, params, x0=0.0, y0=0.0, detail=True, thin=False):
     """Draw body, bogies, wheels and suspensions with the body centre at x0, deck at y0.
 
     ``detail=True`` adds the labels of masses and suspension elements. Returns the
-    geometry dict shifted by (x0, y0).
+    geometry dict shifted by (x0, y0). ``thin=True`` uses thin lines and fewer coils,
+    for a vehicle drawn small (Fig. 6).
     """
     g = vehicle_geometry(params)
     lay = LAYOUT
@@ -266,21 +267,24 @@ def _draw_vehicle_parts(ax, params, x0=0.0, y0=0.0, detail=True, rail=True):
     Y = {k: v + y0 for k, v in g.items() if k.startswith("y_")}
     r = g["r"]
     fs = FS - 1
+    lw = LW * (0.45 if thin else 1.0)
+    nz = (3, 3, 2) if thin else (6, 5, 4)  # coils: secondary, primary, contact
+    ms = 1.6 if thin else 3.2
 
     # car body
     ax.add_patch(Rectangle((x0 - g["half_body"], Y["y_body_bot"]), 2 * g["half_body"],
-                           lay["body_h"], facecolor=FILL_BODY, edgecolor=INK, lw=LW,
+                           lay["body_h"], facecolor=FILL_BODY, edgecolor=INK, lw=lw * 1.3,
                            gid="body", zorder=2))
     # bogies
     for i, x in enumerate(xb, start=1):
         ax.add_patch(Rectangle((x - g["half_bogie"], Y["y_bogie_bot"]), 2 * g["half_bogie"],
-                               lay["bogie_h"], facecolor=FILL_BOGIE, edgecolor=INK, lw=LW,
+                               lay["bogie_h"], facecolor=FILL_BOGIE, edgecolor=INK, lw=lw,
                                gid=f"bogie{i}", zorder=2))
-        ax.plot([x], [Y["y_bogie"]], "o", ms=3.2, color=INK, zorder=4)
+        ax.plot([x], [Y["y_bogie"]], "o", ms=ms, color=INK, zorder=4)
         # secondary suspension
         sx = lay["secondary_dx"]
-        spring(ax, x - sx, Y["y_bogie_top"], Y["y_body_bot"], width=0.3, n_zig=6)
-        dashpot(ax, x + sx, Y["y_bogie_top"], Y["y_body_bot"], width=0.28)
+        spring(ax, x - sx, Y["y_bogie_top"], Y["y_body_bot"], width=0.3, n_zig=nz[0], lw=lw)
+        dashpot(ax, x + sx, Y["y_bogie_top"], Y["y_body_bot"], width=0.28, lw=lw)
         if detail:
             ym = 0.5 * (Y["y_bogie_top"] + Y["y_body_bot"])
             ax.text(x - sx - 0.28, ym, "$K_{sz}$", ha="right", va="center", fontsize=fs,
@@ -291,13 +295,13 @@ def _draw_vehicle_parts(ax, params, x0=0.0, y0=0.0, detail=True, rail=True):
     px = lay["primary_dx"]
     for i, x in enumerate(xw, start=1):
         wheel(ax, x, Y["y_wheel"], r, gid=f"wheel{i}",
-              label="$M_w$" if detail else None, fontsize=FS - 3)
+              label="$M_w$" if detail else None, fontsize=FS - 3, lw=lw)
         yt = Y["y_wheel"] + r * 0.55
-        ax.plot([x - px, x + px], [yt, yt], color=SUSP, lw=LW, zorder=4)  # axle box
-        spring(ax, x - px, yt, Y["y_bogie_bot"], width=0.22, n_zig=5)
-        dashpot(ax, x + px, yt, Y["y_bogie_bot"], width=0.2)
+        ax.plot([x - px, x + px], [yt, yt], color=SUSP, lw=lw, zorder=4)  # axle box
+        spring(ax, x - px, yt, Y["y_bogie_bot"], width=0.22, n_zig=nz[1], lw=lw)
+        dashpot(ax, x + px, yt, Y["y_bogie_bot"], width=0.2, lw=lw)
         yrail = float(_rail_profile(x - x0)) + y0
-        spring(ax, x, yrail, Y["y_wheel_bottom"], width=0.2, n_zig=4, lw=LW * 0.9)
+        spring(ax, x, yrail, Y["y_wheel_bottom"], width=0.2, n_zig=nz[2], lw=lw * 0.9)
         if detail:
             ym = 0.5 * (Y["y_wheel"] + r + Y["y_bogie_bot"]) + 0.05
             ax.text(x - px - 0.2, ym, "$K_{pz}$", ha="right", va="center", fontsize=fs,
@@ -310,8 +314,9 @@ def _draw_vehicle_parts(ax, params, x0=0.0, y0=0.0, detail=True, rail=True):
         ax.text(x0 - 0.45 * g["half_body"], Y["y_body"], r"$M_c,\ J_c$", ha="center",
                 va="center", fontsize=FS)
         for i, x in enumerate(xb, start=1):
-            ax.text(x + 0.5 * g["half_bogie"] + 0.2, Y["y_bogie"], r"$M_t,\,J_t$",
-                    ha="center", va="center", fontsize=FS - 2.5)
+            outer = -1 if x < x0 else 1
+            ax.text(x + outer * 0.5 * g["half_bogie"], Y["y_bogie"], r"$M_t,\,J_t$",
+                    ha="center", va="center", fontsize=FS - 2)
     return dict(g, x_bogie=xb, x_wheel=xw, x0=x0, **Y)
 
 
@@ -350,7 +355,7 @@ def draw_vehicle(params, ax=None, model="conventional"):
     lc = float(params["l_c"])
 
     # centre lines
-    cl = dict(color=DIM, lw=LW_THIN * 0.8, ls=(0, (6, 2, 1, 2)), zorder=1)
+    cl = dict(color=DIM, lw=LW_THIN * 0.8, ls=(0, (6, 2, 1, 2)), zorder=2.5)
     ax.plot([0, 0], [g["y_body_bot"] - 0.3, g["y_body_top"] + 0.3], **cl)
 
     # DOFs: body
@@ -365,13 +370,13 @@ def draw_vehicle(params, ax=None, model="conventional"):
         xa = x + outer * (g["half_bogie"] - 0.15)
         dof_arrow(ax, xa, g["y_bogie_top"], 1.0, f"$Z_{{t{i}}}$",
                   side="left" if outer < 0 else "right")
-        rotation_arrow(ax, x, g["y_bogie"], 0.55, 205, 335, rf"$\beta_{{t{i}}}$",
-                       label_pos=(x, g["y_bogie"] - 0.95), va="top")
+        rotation_arrow(ax, x, g["y_bogie"], 0.55, 38, 142, rf"$\beta_{{t{i}}}$",
+                       label_pos=(x, g["y_bogie"] + 0.62), va="bottom")
     # DOFs: wheelsets (arrow beside the wheel, on the outer side of each bogie pair)
     for i, x in enumerate(g["x_wheel"], start=1):
         outer = -1 if i in (1, 3) else 1
         xa = x + outer * (r + 0.22)
-        dof_arrow(ax, xa, g["y_wheel"] - 0.35, 0.95, f"$Z_{{w{i}}}$",
+        dof_arrow(ax, xa, g["y_wheel"] - 0.4, 0.9, f"$Z_{{w{i}}}$",
                   side="left" if outer < 0 else "right", base_dot=False, dx=0.1)
         # irregularity r_i: deck -> rail surface
         yr = float(_rail_profile(x))
@@ -383,11 +388,9 @@ def draw_vehicle(params, ax=None, model="conventional"):
 
     # dimensions: l_c above the body, l_t below the deck
     yd = g["y_body_top"] + 0.75
-    ext = (g["y_body_top"], g["y_body_top"])
     dimension(ax, -lc, 0.0, yd, "$l_c$", ext_from=(g["y_body_top"] + 0.1, None))
     dimension(ax, 0.0, lc, yd, "$l_c$", ext_from=(None, g["y_body_top"] + 0.1))
     ax.plot([0, 0], [g["y_body_top"] + 0.1, yd + 0.18], color=DIM, lw=LW_THIN * 0.8)
-    del ext
     yl = -0.85
     for xb in g["x_bogie"]:
         for xw in (xb - float(params["l_t"]), xb + float(params["l_t"])):
@@ -439,19 +442,19 @@ def draw_body_free_body(params, ax=None, model="conventional"):
     ax.add_patch(Rectangle((-hb, yb), 2 * hb, h, facecolor=FILL_BODY, edgecolor=INK, lw=LW,
                            gid="body", zorder=2))
     ax.plot([0], [yc], "o", ms=4, color=INK, zorder=5)
-    ax.text(-0.45 * hb, yc + 0.55, r"$M_c,\ J_c$", ha="center", va="center", fontsize=FS + 1)
+    ax.text(-0.62 * hb, yc, r"$M_c,\ J_c$", ha="center", va="center", fontsize=FS + 1)
 
     # positive DOF directions
     dof_arrow(ax, 0.0, yc, 1.1, "$Z_c$", side="right")
     rotation_arrow(ax, 0.0, yc, 0.7, 200, 340, r"$\beta_c$",
                    label_pos=(0.95, yc - 0.7), ha="left")
     # D'Alembert inertia force and moment (opposite to the positive DOFs)
-    xi = 0.42 * hb
+    xi = 0.3 * hb
     dof_arrow(ax, xi, yc + 0.6, -1.2, None, color=INERTIA, base_dot=False)
     ax.text(xi + 0.2, yc - 0.2, r"$M_c\ddot{Z}_c$", ha="left", va="center",
             color=INERTIA, fontsize=FS + 1)
-    rotation_arrow(ax, -0.42 * hb, yc - 0.2, 0.6, 160, 20, None, color=INERTIA)
-    ax.text(-0.42 * hb, yc - 0.55, r"$J_c\ddot{\beta}_c$", ha="center", va="top",
+    rotation_arrow(ax, -0.3 * hb, yc - 0.2, 0.6, 160, 20, None, color=INERTIA)
+    ax.text(-0.3 * hb, yc - 0.55, r"$J_c\ddot{\beta}_c$", ha="center", va="top",
             color=INERTIA, fontsize=FS + 1)
 
     # suspension forces at x = -l_c (front, 1) and +l_c (rear, 2)
@@ -559,7 +562,7 @@ def _box(ax, x, y, text, w=0.36, h=0.085, fc="#eef2f6", ec=SUSP, fontsize=FS + 1
     return (x, y, w, h)
 
 
-def _link(ax, b0, b1, side0="bottom", side1="top", text=None, rad=0.0):
+def _link(ax, b0, b1, side0="bottom", side1="top", rad=0.0):
     def anchor(b, side):
         x, y, w, h = b
         return {"bottom": (x, y - h / 2 - 0.006), "top": (x, y + h / 2 + 0.006),
@@ -572,12 +575,16 @@ def _link(ax, b0, b1, side0="bottom", side1="top", text=None, rad=0.0):
 
 
 def draw_flowchart(ax=None):
-    """Fig. 5: flowchart of the ETDM solution procedure (Section 5.4, steps 1-9)."""
+    """Fig. 5: flowchart of the ETDM solution procedure (Section 5.4, steps 1-9).
+
+    Drawn in axes-fraction coordinates; laid out for an 8 x 7 inch Axes (the default
+    when ``ax`` is None).
+    """
     ax = _new_ax(ax, (8, 7))
     veh_fc, br_fc, mid_fc, rnd_fc = "#e8eef5", "#eef3ea", "#f4efe6", "#f3eaf0"
-    xl, xr, xm = 0.26, 0.74, 0.5
-    w2, w1 = 0.42, 0.62
-    rows = [0.92, 0.79, 0.66, 0.53, 0.38, 0.24, 0.10]
+    xl, xr = 0.25, 0.75
+    w2 = 0.46
+    rows = [0.93, 0.80, 0.67, 0.54, 0.385, 0.215, 0.065]
     h = 0.085
     b = {}
     b["veh"] = _box(ax, xl, rows[0], "Vehicle subsystem\n"
@@ -592,7 +599,7 @@ def draw_flowchart(ax=None):
                       r"wheelset $i=1,\dots,4$; Newmark-$\beta$ runs",
                       w=w2, h=h, fc=veh_fc)
     b["imp_b"] = _box(ax, xr, rows[1], "(4)-(5) unit impulse at the contact\n"
-                      r"point of wheelset $i=1,\dots,4$; Newmark-$\beta$",
+                      r"point of wheelset $i$; Newmark-$\beta$ runs",
                       w=w2, h=h, fc=br_fc, ec=FORCE)
     b["Av"] = _box(ax, xl, rows[2], r"$\mathbf{A}_{vj}=[\mathbf{A}_{v(j,1)}\ \cdots\ "
                    r"\mathbf{A}_{v(j,j)}]$" "\n(Eqs. 37-38)", w=w2, h=h, fc=veh_fc)
@@ -604,45 +611,39 @@ def draw_flowchart(ax=None):
     b["Abw"] = _box(ax, xr, rows[3], "(6) contact-point displacements\n"
                     r"$\mathbf{y}_{b,1-n}=\mathbf{A}_{b,w}\mathbf{F}_{1-n}$ (44)",
                     w=w2, h=h, fc=br_fc, ec=FORCE)
-    b["AB"] = _box(ax, xm, rows[4], "(7) compatibility (42):  "
+    b["AB"] = _box(ax, 0.5, rows[4], "(7) compatibility (42):  "
                    r"$\mathbf{F}_{1-n}=\mathbf{A}\mathbf{r}_{1-n}+\mathbf{B}$ (45)" "\n"
                    r"$\mathbf{A}=(\mathbf{A}_{v,w}-\mathbf{A}_{b,w}+\mathbf{I}/k)^{-1},\ "
                    r"\mathbf{B}=-\mathbf{A}\mathbf{A}_{b,w}\mathbf{G}_{1-n}$ (46)",
-                   w=w1, h=0.1, fc=mid_fc, ec=INK)
-    b["F"] = _box(ax, xm, rows[5], "(8) moments of the contact forces\n"
-                  r"$E(\mathbf{F}_{1-n})=\mathbf{A}E(\mathbf{r}_{1-n})+\mathbf{B}$ (47),  "
-                  r"$\mathrm{cov}(\mathbf{F},\mathbf{F})=\mathbf{A}\,\mathrm{cov}"
-                  r"(\mathbf{r},\mathbf{r})\,\mathbf{A}^{\mathrm{T}}$ (48)",
-                  w=w1 + 0.12, h=0.1, fc=mid_fc, ec=INK)
-    b["out"] = _box(ax, xm, rows[6], "(9) mean and standard deviation of the\n"
-                    r"responses $\mu_{\tilde y}(t_j)$, $\sigma_{\tilde y}(t_j)$ (Eqs. 52-55)",
-                    w=w1, h=h, fc="#e9e9e9", ec=INK)
-    b["r"] = _box(ax, 0.135, rows[4] - 0.005, "irregularity\n"
+                   w=0.64, h=0.1, fc=mid_fc, ec=INK)
+    b["F"] = _box(ax, 0.66, rows[5], "(8) moments of the contact forces\n"
+                  r"$E(\mathbf{F}_{1-n})=\mathbf{A}E(\mathbf{r}_{1-n})+\mathbf{B}$ (47)" "\n"
+                  r"$\mathrm{cov}(\mathbf{F}_{1-n},\mathbf{F}_{1-n})=\mathbf{A}\,\mathrm{cov}"
+                  r"(\mathbf{r}_{1-n},\mathbf{r}_{1-n})\,\mathbf{A}^{\mathrm{T}}$ (48)",
+                  w=0.62, h=0.125, fc=mid_fc, ec=INK)
+    b["r"] = _box(ax, 0.15, rows[5], "irregularity moments\n"
                   r"$E(\mathbf{r}_{1-n})$ (49)" "\n"
-                  r"$\mathrm{cov}(\mathbf{r},\mathbf{r})$ (50-51)" "\n"
-                  r"from $R(\tau)$, Eq. 56",
-                  w=0.23, h=0.13, fc=rnd_fc, ec=INERTIA, fontsize=FS)
-    # relocate the compatibility box right of the irregularity box
-    for a, c in (("veh", "imp_v"), ("imp_v", "Av"), ("Av", "Avw"),
-                 ("br", "imp_b"), ("imp_b", "Ab"), ("Ab", "Abw"), ("AB", "F"),
-                 ("F", "out")):
-        _link(ax, b[a], b[c])
-    # both extraction boxes into the compatibility box
-    for key, xa in (("Avw", xl), ("Abw", xr)):
-        x, y, w, hh = b[key]
-        xab, yab, wab, hab = b["AB"]
-        ax.annotate("", xy=(xa, yab + hab / 2 + 0.006), xytext=(xa, y - hh / 2 - 0.006),
-                    xycoords="axes fraction", textcoords="axes fraction",
-                    arrowprops=dict(arrowstyle="-|>", color=INK, lw=LW, shrinkA=0, shrinkB=0,
-                                    mutation_scale=12))
-    # irregularity moments into the force moments
-    xr_, yr_, wr_, hr_ = b["r"]
-    xf, yf, wf, hf = b["F"]
-    ax.annotate("", xy=(xf - wf / 2 - 0.006, yf + 0.01), xytext=(xr_, yr_ - hr_ / 2 - 0.006),
-                xycoords="axes fraction", textcoords="axes fraction",
-                arrowprops=dict(arrowstyle="-|>", color=INERTIA, lw=LW, shrinkA=0,
-                                shrinkB=0, mutation_scale=12,
-                                connectionstyle="angle,angleA=-90,angleB=180,rad=0"))
+                  r"$\mathrm{cov}(\mathbf{r}_{1-n},\,\mathbf{r}_{1-n})$ (50-51)" "\n"
+                  r"from $R(\tau)$ of Eq. (56)",
+                  w=0.28, h=0.125, fc=rnd_fc, ec=INERTIA, fontsize=FS - 1)
+    b["out"] = _box(ax, 0.66, rows[6], "(9) mean and standard deviation of the\n"
+                    r"responses $\mu_{\tilde y}(t_j)$, $\sigma_{\tilde y}(t_j)$ (Eqs. 52-55)",
+                    w=0.62, h=h, fc="#e9e9e9", ec=INK)
+
+    def vline(x, b0, b1, color=INK):
+        y0 = b0[1] - b0[3] / 2 - 0.006
+        y1 = b1[1] + b1[3] / 2 + 0.006
+        ax.annotate("", xy=(x, y1), xytext=(x, y0), xycoords="axes fraction",
+                    textcoords="axes fraction",
+                    arrowprops=dict(arrowstyle="-|>", color=color, lw=LW, shrinkA=0,
+                                    shrinkB=0, mutation_scale=12))
+
+    for a, c, x in (("veh", "imp_v", xl), ("imp_v", "Av", xl), ("Av", "Avw", xl),
+                    ("br", "imp_b", xr), ("imp_b", "Ab", xr), ("Ab", "Abw", xr),
+                    ("Avw", "AB", xl), ("Abw", "AB", xr), ("AB", "F", 0.66),
+                    ("F", "out", 0.66)):
+        vline(x, b[a], b[c])
+    _link(ax, b["r"], b["F"], side0="right", side1="left")
     ax.set_xlim(0, 1)
     ax.set_ylim(0, 1)
     ax.set_axis_off()
@@ -687,7 +688,7 @@ def draw_coupled_system(params, bridge_length=100.0, n_elements=50, ax=None, *,
     if model not in ("conventional", "simplified"):
         raise ValueError("model must be 'conventional' or 'simplified'")
     L = float(bridge_length)
-    ax = _new_ax(ax, (14, 3.8))
+    ax = _new_ax(ax, (16, 4.2))
     lc, lt = float(params["l_c"]), float(params["l_t"])
     if x_front is None:
         x_front = 0.5 * L + lc + lt
@@ -703,7 +704,7 @@ def draw_coupled_system(params, bridge_length=100.0, n_elements=50, ax=None, *,
     hb = vehicle_geometry(params)["half_body"]
     x_rail = np.linspace(0, L, 1200)
     ax.plot(x_rail, _rail_profile(x_rail - xc), color=INK, lw=LW_THIN * 0.8)
-    g = _draw_vehicle_parts(ax, params, x0=xc, y0=0.0, detail=False)
+    g = _draw_vehicle_parts(ax, params, x0=xc, y0=0.0, detail=False, thin=True)
     ax.text(xc, g["y_body"], r"$M_c,\ J_c$", ha="center", va="center", fontsize=FS)
     # supports
     s = 2.0

@@ -49,7 +49,9 @@ DEFAULT_N_FREQUENCIES = 4096
 MIN_N_FREQUENCIES = 16
 
 # Size (bytes) of the largest temporary array built by the evaluation routines.
-_CHUNK_BYTES = 1 << 26  # 64 MB; a few such temporaries stay well below 256 MB
+_CHUNK_BYTES = 1 << 24  # 16 MB: small temporaries are reused by malloc (no page faults)
+# Largest coefficient matrix kept on an IrregularitySamples object between calls.
+_CACHE_BYTES = 1 << 27  # 128 MB
 # Largest FFT length used by :meth:`IrregularitySamples.on_grid` (one complex row = 256 MB).
 _MAX_FFT_LENGTH = 1 << 24
 # Relative tolerance for "omega_k * dx * N / (2 pi) is an integer" (a few hundred ulps).
@@ -256,7 +258,8 @@ class Irregularity:
 
             r(x) = \\sum_{k=1}^{K} a_k \\cos(\\omega_k x + \\varphi_k), \\qquad
             \\omega_k = k\\,\\Delta\\omega, \\qquad
-            a_k = \\sqrt{2\\,G(\\omega_k)\\,\\Delta\\omega} = \\sqrt{4\\,S(\\omega_k)\\,\\Delta\\omega},
+            a_k = \\sqrt{2\\,G(\\omega_k)\\,\\Delta\\omega}
+                = \\sqrt{4\\,S(\\omega_k)\\,\\Delta\\omega},
 
         with independent phases :math:`\\varphi_k \\sim U[0, 2\\pi)`.  The frequencies are
         the right end points ``k * d_omega`` (not midpoints) of a grid over
@@ -408,9 +411,19 @@ class IrregularitySamples:
         """Evaluate the sample functions exactly at arbitrary positions.
 
         Uses :math:`a\\cos(\\omega x+\\varphi) = a\\cos\\varphi\\cos\\omega x
-        - a\\sin\\varphi\\sin\\omega x`: the (S, 2K) coefficient matrix times the (2K, P)
-        basis :math:`[\\cos\\omega_k x_p; \\sin\\omega_k x_p]`, one BLAS product per
-        chunk of points (temporaries of at most about 64 MB each).
+        - a\\sin\\varphi\\sin\\omega x`: the (S, 2K) coefficient matrix
+        :math:`[a_k\\cos\\varphi_k, -a_k\\sin\\varphi_k]` times the (2K, P) basis
+        :math:`[\\cos\\omega_k x_p; \\sin\\omega_k x_p]`, one BLAS product per chunk of
+        points (temporaries of at most about 16 MB each).  The coefficient matrix is
+        computed once and cached on the object (up to 128 MB), so repeated calls (e.g.
+        one per time step) only cost the product.
+
+        When :math:`\\omega_k = k\\,\\Delta\\omega` (as made by
+        :meth:`Irregularity.sample`) the basis is built without K x P trigonometric
+        calls: with :math:`k - 1 = jB + l`,
+        :math:`e^{i\\omega_k x} = e^{i jB\\Delta\\omega x}\\,e^{i(l+1)\\Delta\\omega x}`
+        (two small tables, :math:`B \\approx \\sqrt K`); the rounding error is a few ulps
+        of :math:`\\omega_k x`, as for direct evaluation.
 
         Parameters
         ----------
@@ -424,21 +437,18 @@ class IrregularitySamples:
         """
         xa = np.asarray(x, dtype=np.float64)
         points = xa.reshape(-1)
-        n_s, n_k, n_p = self.n_samples, self.n_frequencies, points.size
+        n_s, n_p = self.n_samples, points.size
         out = np.empty((n_s, n_p), dtype=np.float64)
-        if n_p == 0 or n_s == 0:
-            return self._finish(out.reshape((n_s, *xa.shape)))
-        if n_k == 0:
+        if n_p == 0 or n_s == 0 or self.n_frequencies == 0:
             out.fill(0.0)
             return self._finish(out.reshape((n_s, *xa.shape)))
 
-        # Sample chunks: the (S_c, 2K) coefficient block stays below the budget.
-        s_chunk = max(1, _CHUNK_BYTES // (16 * n_k))
-        # Point chunks: the (2K, P_c) basis and the (S_c, P_c) result stay below it.
-        p_chunk = max(1, _CHUNK_BYTES // (8 * max(2 * n_k, min(n_s, s_chunk))))
-        coefficients = None
-        if s_chunk >= n_s:
-            coefficients = self._coefficients(slice(0, n_s))
+        n_rows = 2 * self._layout[2]  # rows of the basis (2K, or 2JB when factorised)
+        coefficients = self._cached_coefficients()
+        # Sample chunks (only when the coefficients are not cached): (S_c, n_rows) block.
+        s_chunk = n_s if coefficients is not None else max(1, _CHUNK_BYTES // (8 * n_rows))
+        # Point chunks: the (n_rows, P_c) basis and the (S_c, P_c) result below the budget.
+        p_chunk = max(1, _CHUNK_BYTES // (8 * max(n_rows, min(n_s, s_chunk))))
         for s0 in range(0, n_s, s_chunk):
             s1 = min(n_s, s0 + s_chunk)
             coef = coefficients if coefficients is not None else self._coefficients(
@@ -446,21 +456,73 @@ class IrregularitySamples:
             )
             for p0 in range(0, n_p, p_chunk):
                 p1 = min(n_p, p0 + p_chunk)
-                arg = np.multiply.outer(self.omega, points[p0:p1])  # (K, P_c)
-                basis = np.empty((2 * n_k, p1 - p0), dtype=np.float64)
-                np.cos(arg, out=basis[:n_k])
-                np.sin(arg, out=basis[n_k:])
-                del arg
-                np.matmul(coef, basis, out=out[s0:s1, p0:p1])
+                np.matmul(coef, self._basis(points[p0:p1]), out=out[s0:s1, p0:p1])
         return self._finish(out.reshape((n_s, *xa.shape)))
 
+    @property
+    def _layout(self) -> tuple[int, int, int]:
+        """(B, J, K_padded): factorised basis k - 1 = j*B + l, or (0, 0, K) if not used."""
+        layout = self.__dict__.get("_layout_cache")
+        if layout is None:
+            n_k = self.n_frequencies
+            d = float(self.omega[0]) if n_k else 0.0
+            progression = (
+                n_k >= 2
+                and d > 0.0
+                and np.array_equal(self.omega, d * np.arange(1, n_k + 1, dtype=np.float64))
+            )
+            if progression:
+                b = int(math.ceil(math.sqrt(n_k)))
+                j = -(-n_k // b)
+                layout = (b, j, b * j)
+            else:
+                layout = (0, 0, n_k)
+            object.__setattr__(self, "_layout_cache", layout)
+        return layout
+
+    def _basis(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """[cos(omega_k x_p); sin(omega_k x_p)], shape (2 K_padded, P); padded rows are
+        arbitrary (their coefficients are zero)."""
+        b, j, n_pad = self._layout
+        n_p = points.size
+        basis = np.empty((2 * n_pad, n_p), dtype=np.float64)
+        if b == 0:
+            arg = np.multiply.outer(self.omega, points)  # (K, P)
+            np.cos(arg, out=basis[:n_pad])
+            np.sin(arg, out=basis[n_pad:])
+            return basis
+        d = float(self.omega[0])
+        arg_l = np.multiply.outer(d * np.arange(1, b + 1, dtype=np.float64), points)
+        arg_j = np.multiply.outer(d * b * np.arange(j, dtype=np.float64), points)
+        c_l, s_l = np.cos(arg_l)[None], np.sin(arg_l)[None]  # (1, B, P)
+        c_j, s_j = np.cos(arg_j)[:, None], np.sin(arg_j)[:, None]  # (J, 1, P)
+        cos_part = basis[:n_pad].reshape(j, b, n_p)
+        sin_part = basis[n_pad:].reshape(j, b, n_p)
+        # cos(u + v) = cos u cos v - sin u sin v ; sin(u + v) = sin u cos v + cos u sin v
+        np.multiply(c_j, c_l, out=cos_part)
+        np.multiply(s_j, s_l, out=sin_part)
+        cos_part -= sin_part
+        np.multiply(s_j, c_l, out=sin_part)
+        sin_part += c_j * s_l
+        return basis
+
     def _coefficients(self, rows: slice) -> NDArray[np.float64]:
-        """[a cos(phi), -a sin(phi)] for the sample rows, shape (S_c, 2K)."""
+        """[a cos(phi), 0, -a sin(phi), 0] for the sample rows, shape (S_c, 2 K_padded)."""
         phi = self.phase[rows]
-        n_k = self.n_frequencies
-        coef = np.empty((phi.shape[0], 2 * n_k), dtype=np.float64)
+        n_k, n_pad = self.n_frequencies, self._layout[2]
+        coef = np.zeros((phi.shape[0], 2 * n_pad), dtype=np.float64)
         np.multiply(np.cos(phi), self.amplitude, out=coef[:, :n_k])
-        np.multiply(np.sin(phi), -self.amplitude, out=coef[:, n_k:])
+        np.multiply(np.sin(phi), -self.amplitude, out=coef[:, n_pad : n_pad + n_k])
+        return coef
+
+    def _cached_coefficients(self) -> NDArray[np.float64] | None:
+        """All coefficients, computed once and kept if they take at most 128 MB."""
+        coef = self.__dict__.get("_coef_cache")
+        if coef is None:
+            if 16 * self.n_samples * self._layout[2] > _CACHE_BYTES:
+                return None
+            coef = _readonly(self._coefficients(slice(None)))
+            object.__setattr__(self, "_coef_cache", coef)
         return coef
 
     def fft_length(self, dx: float) -> int | None:
@@ -540,32 +602,42 @@ class IrregularitySamples:
         return self._finish(self._on_grid_fft(x0, dx, n_points, n_fft))
 
     def _on_grid_fft(self, x0: float, dx: float, n_points: int, n_fft: int) -> NDArray:
-        n_s = self.n_samples
+        n_s, n_k, n_pad = self.n_samples, self.n_frequencies, self._layout[2]
         q = np.rint(self.omega * (dx * n_fft / (2.0 * math.pi))).astype(np.int64)
         bins = np.mod(q, n_fft)
-        order = np.argsort(bins, kind="stable")
-        sorted_bins = bins[order]
-        starts = np.flatnonzero(np.r_[True, np.diff(sorted_bins) != 0])
-        unique_bins = sorted_bins[starts]
-        folded = starts.size != bins.size  # some frequencies share a bin
-        shift = self.omega * x0  # exact x0 phase, (K,)
-
-        if n_points <= n_fft:
-            take: slice | NDArray = slice(0, n_points)
-        else:
-            take = np.arange(n_points) % n_fft
+        contiguous = bool(np.all(np.diff(bins) == 1))  # e.g. q_k = k < N: a plain slice
+        if contiguous:
+            target: slice | NDArray = slice(int(bins[0]), int(bins[0]) + n_k)
+        else:  # general case: several frequencies may share a bin (folding)
+            order = np.argsort(bins, kind="stable")
+            sorted_bins = bins[order]
+            starts = np.flatnonzero(np.r_[True, np.diff(sorted_bins) != 0])
+            target = sorted_bins[starts]
+        arg = self.omega * x0  # exact x0 phase, (K,)
+        u, v = np.cos(arg), np.sin(arg)
+        coefficients = self._cached_coefficients()  # [a cos(phi), 0, -a sin(phi), 0]
+        take: slice | NDArray = (
+            slice(0, n_points) if n_points <= n_fft else np.arange(n_points) % n_fft
+        )
         out = np.empty((n_s, n_points), dtype=np.float64)
-        s_chunk = max(1, _CHUNK_BYTES // (16 * max(n_fft, self.n_frequencies)))
+        s_chunk = max(1, _CHUNK_BYTES // (16 * max(n_fft, n_k)))
         for s0 in range(0, n_s, s_chunk):
             s1 = min(n_s, s0 + s_chunk)
-            c = self.amplitude * np.exp(1j * (shift + self.phase[s0:s1]))  # (S_c, K)
+            coef = coefficients[s0:s1] if coefficients is not None else self._coefficients(
+                slice(s0, s1)
+            )
+            cc, cs = coef[:, :n_k], coef[:, n_pad : n_pad + n_k]  # a cos(phi), -a sin(phi)
+            # conj(C): conj(a e^{i(phi + omega x0)}) = (cc + i cs)(u - i v)
             spectrum = np.zeros((s1 - s0, n_fft), dtype=np.complex128)
-            if folded:
-                spectrum[:, unique_bins] = np.add.reduceat(c[:, order], starts, axis=1)
+            if contiguous:
+                spectrum.real[:, target] = cc * u + cs * v
+                spectrum.imag[:, target] = cs * u - cc * v
             else:
-                spectrum[:, bins] = c
-            del c
-            # Re sum_b C_b e^{+2 pi i b m / N} = Re fft(conj(C))[m]
-            values = np.fft.fft(np.conj(spectrum, out=spectrum), axis=-1).real
+                conj_c = (cc * u + cs * v) + 1j * (cs * u - cc * v)
+                spectrum[:, target] = np.add.reduceat(conj_c[:, order], starts, axis=1)
+                del conj_c
+            del coef, cc, cs
+            # Re sum_b C_b e^{+2 pi i b m / N} = Re sum_b conj(C_b) e^{-2 pi i b m / N}
+            values = np.fft.fft(spectrum, axis=-1).real
             out[s0:s1] = values[:, take]
         return out

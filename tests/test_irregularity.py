@@ -1,0 +1,340 @@
+"""Tests of vbi.irregularity: spectrum of Eq. 56, its closed forms, and the sampler.
+
+Statistical tests are seeded; every tolerance is a stated multiple of the sampling
+standard error of the estimate it bounds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate, signal
+
+from vbi.irregularity import Irregularity, IrregularitySamples
+
+PAPER = Irregularity()
+OTHER = Irregularity(beta=0.05, chi=0.8, gamma=3e-4, omega_max=20.0)
+
+
+def _psd_textbook(irr: Irregularity, w: np.ndarray) -> np.ndarray:
+    """Eq. 56 typed as printed (unfactorised denominator)."""
+    w0sq = irr.beta**2 + irr.chi**2
+    return (
+        4 * irr.gamma * irr.beta * irr.chi * w0sq
+        / (math.pi * ((w0sq - w**2) ** 2 + 4 * irr.beta**2 * w**2))
+    )
+
+
+def _quad_line(f, **kw) -> float:
+    """Integral over the real line of an even function, as 2 * int_0^inf."""
+    return 2.0 * integrate.quad(f, 0.0, np.inf, limit=500, **kw)[0]
+
+
+# --------------------------------------------------------------------------- spectrum
+def test_defaults_are_the_paper_values_in_si():
+    assert (PAPER.beta, PAPER.chi, PAPER.gamma, PAPER.omega_max) == (0.1, 0.3, 1e-4, 10.0)
+    assert PAPER.variance == pytest.approx(6e-5, rel=1e-15)
+    assert PAPER.std == pytest.approx(7.746e-3, rel=1e-4)
+
+
+@pytest.mark.parametrize("irr", [PAPER, OTHER])
+def test_psd_is_eq56_even_and_does_not_mutate(irr):
+    w = np.linspace(-15.0, 15.0, 301).reshape(7, 43)
+    w_copy = w.copy()
+    s = irr.psd(w)
+    assert s.shape == w.shape
+    np.testing.assert_allclose(s, _psd_textbook(irr, w), rtol=1e-12)
+    np.testing.assert_array_equal(irr.psd(-w), s)
+    assert np.all(s > 0)
+    np.testing.assert_array_equal(w, w_copy)
+    assert np.ndim(irr.psd(0.3)) == 0
+
+
+@pytest.mark.parametrize("irr", [PAPER, OTHER])
+def test_variance_closed_form_equals_integral_of_psd(irr):
+    numeric = _quad_line(irr.psd, epsabs=0.0, epsrel=1e-12)
+    assert irr.variance == pytest.approx(2 * irr.gamma * irr.chi, rel=1e-15)
+    assert numeric == pytest.approx(irr.variance, rel=1e-8)
+    assert float(irr.correlation(0.0)) == pytest.approx(irr.variance, rel=1e-15)
+
+
+@pytest.mark.parametrize("irr", [PAPER, OTHER])
+def test_band_variance_matches_quad_and_cut_fraction(irr):
+    w_max = irr.omega_max
+    numeric = 2.0 * integrate.quad(irr.psd, 0.0, w_max, epsabs=0.0, epsrel=1e-13, limit=200)[0]
+    assert irr.band_variance == pytest.approx(numeric, rel=1e-10)
+    # fraction of the variance above omega_max: closed form vs. the tail integral
+    cut = 1.0 - irr.band_variance / irr.variance
+    tail = 2.0 * integrate.quad(irr.psd, w_max, np.inf, epsabs=0.0, epsrel=1e-12)[0]
+    assert cut == pytest.approx(tail / irr.variance, rel=1e-6)
+
+
+def test_band_cut_of_paper_spectrum_is_about_4e_6():
+    cut = 1.0 - PAPER.band_variance / PAPER.variance
+    assert 1e-6 < cut < 1e-5
+    assert cut == pytest.approx(4.25e-6, rel=1e-2)
+
+
+@pytest.mark.parametrize("irr", [PAPER, OTHER])
+@pytest.mark.parametrize("tau", [0.0, 0.4, 3.0, 7.5, 10.0, 25.0, 60.0])
+def test_correlation_is_fourier_transform_of_psd(irr, tau):
+    if tau == 0.0:
+        numeric = _quad_line(irr.psd, epsabs=0.0, epsrel=1e-12)
+    else:  # QAWF: Fourier integral int_0^inf S(w) cos(w tau) dw
+        numeric = _quad_line(irr.psd, weight="cos", wvar=tau, epsabs=1e-13 * irr.variance)
+    closed = float(irr.correlation(tau))
+    assert closed == pytest.approx(numeric, rel=1e-8, abs=1e-11 * irr.variance)
+    assert float(irr.correlation(-tau)) == closed
+
+
+def test_correlation_and_covariance_shapes():
+    tau = np.linspace(-50, 50, 24).reshape(2, 3, 4)
+    tau_copy = tau.copy()
+    assert PAPER.correlation(tau).shape == (2, 3, 4)
+    np.testing.assert_array_equal(tau, tau_copy)
+    x1, x2 = np.array([0.0, 1.0, 5.0]), np.array([2.0, 3.0])
+    cov = PAPER.covariance(x1, x2)
+    assert cov.shape == (3, 2)
+    np.testing.assert_array_equal(cov, PAPER.correlation(x1[:, None] - x2[None, :]))
+    c11 = PAPER.covariance(x1)
+    np.testing.assert_array_equal(c11, c11.T)
+    np.testing.assert_allclose(np.diag(c11), PAPER.variance, rtol=1e-15)
+    assert np.all(np.linalg.eigvalsh(PAPER.covariance(np.linspace(0, 30, 40))) > -1e-18)
+
+
+# --------------------------------------------------------------------------- validation
+@pytest.mark.parametrize("name", ["beta", "chi", "gamma", "omega_max"])
+@pytest.mark.parametrize("bad", [0.0, -1.0, math.nan, math.inf, -math.inf, "x", None])
+def test_bad_parameters_raise_naming_the_parameter(name, bad):
+    with pytest.raises(ValueError, match=rf"{name} must be a finite number > 0"):
+        Irregularity(**{name: bad})
+
+
+def test_parameters_are_frozen_and_coerced_to_float():
+    irr = Irregularity(beta=1, chi=2)
+    assert isinstance(irr.beta, float) and irr.beta == 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        irr.beta = 0.5  # type: ignore[misc]
+
+
+@pytest.mark.parametrize("n", [0, -3, 2.5, 3.0, "4", True, None])
+def test_bad_n_samples(n):
+    with pytest.raises(ValueError, match="n_samples"):
+        PAPER.sample(n, seed=0)
+
+
+def test_bad_sampling_options():
+    with pytest.raises(ValueError, match="n_frequencies"):
+        PAPER.sample(2, seed=0, n_frequencies=15)
+    with pytest.raises(ValueError, match="n_frequencies"):
+        PAPER.sample(2, seed=0, n_frequencies=100.0)
+    with pytest.raises(ValueError, match="period"):
+        PAPER.sample(2, seed=0, period=-10.0)
+    with pytest.raises(ValueError, match="period"):
+        PAPER.sample(2, seed=0, period=5.0)  # fewer than 16 frequencies
+    with pytest.raises(ValueError, match="not both"):
+        PAPER.sample(2, seed=0, n_frequencies=64, period=100.0)
+    s = PAPER.sample(2, seed=0, n_frequencies=16)
+    with pytest.raises(ValueError, match="dx"):
+        s.on_grid(0.0, 0.0, 10)
+    with pytest.raises(ValueError, match="n_points"):
+        s.on_grid(0.0, 0.1, 0)
+    with pytest.raises(ValueError, match="method"):
+        s.on_grid(0.0, 0.1, 10, method="magic")
+
+
+# --------------------------------------------------------------------------- sampler
+def test_sample_structure_and_defaults():
+    s = PAPER.sample(3, seed=1)
+    k = 4096
+    assert isinstance(s, IrregularitySamples)
+    assert s.omega.shape == (k,) and s.amplitude.shape == (k,) and s.phase.shape == (3, k)
+    assert s.n_samples == 3 == len(s) and s.n_frequencies == k
+    d_omega = PAPER.omega_max / k
+    np.testing.assert_allclose(s.omega, d_omega * np.arange(1, k + 1), rtol=1e-15)
+    assert s.omega[-1] == pytest.approx(PAPER.omega_max, rel=1e-15)
+    assert 2 * math.pi / d_omega == pytest.approx(2573.6, rel=1e-4)  # period (m)
+    np.testing.assert_allclose(s.amplitude, np.sqrt(4 * PAPER.psd(s.omega) * d_omega))
+    assert np.all((s.phase >= 0) & (s.phase < 2 * math.pi))
+    # discretised variance sum a_k^2 / 2 is a Riemann sum of band_variance
+    assert s.variance == pytest.approx(PAPER.band_variance, rel=5e-3)
+    with pytest.raises(ValueError):
+        s.phase[0, 0] = 1.0  # stored read-only
+
+
+def test_period_option_sets_frequency_grid():
+    period = 8192 * 0.25
+    s = PAPER.sample(2, seed=0, period=period)
+    d_omega = 2 * math.pi / period
+    assert s.n_frequencies == math.floor(PAPER.omega_max / d_omega)
+    assert s.omega[0] == pytest.approx(d_omega, rel=1e-15)
+    assert s.omega[-1] <= PAPER.omega_max
+    assert s.fft_length(0.25) == 8192
+    assert s.fft_length(0.3) is None
+
+
+def test_reproducibility():
+    a, b = PAPER.sample(5, seed=123), PAPER.sample(5, seed=123)
+    np.testing.assert_array_equal(a.phase, b.phase)
+    x = np.linspace(0, 300, 50)
+    np.testing.assert_array_equal(a(x), b(x))
+    c = PAPER.sample(5, seed=124)
+    assert not np.any(c.phase == a.phase)
+    np.testing.assert_array_equal(PAPER.sample(5, seed=np.random.default_rng(123)).phase, a.phase)
+    rng = np.random.default_rng(7)
+    first, second = PAPER.sample(2, rng), PAPER.sample(2, rng)  # a Generator is advanced
+    assert not np.any(first.phase == second.phase)
+
+
+def _naive(s: IrregularitySamples, x: np.ndarray) -> np.ndarray:
+    out = np.zeros((s.n_samples, *x.shape))
+    for i in range(s.n_samples):
+        for idx in np.ndindex(x.shape):
+            out[(i, *idx)] = np.sum(s.amplitude * np.cos(s.omega * x[idx] + s.phase[i]))
+    return out
+
+
+@pytest.mark.parametrize("n_frequencies", [16, 17, 50])  # 16 = 4*4; 17, 50 need padding
+def test_call_equals_naive_sum_and_keeps_input(n_frequencies):
+    s = PAPER.sample(3, seed=5, n_frequencies=n_frequencies)
+    x = np.array([[0.0, 0.37, -12.5, 101.0, 999.9], [2e3, -2e3, 5.5, 1e-3, 64.0]])
+    x_copy = x.copy()
+    ref = _naive(s, x)
+    got = s(x)
+    assert got.shape == (3, 2, 5)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * PAPER.std)
+    np.testing.assert_array_equal(x, x_copy)
+    # a user-built object with a non-uniform frequency grid uses direct trigonometry
+    omega = s.omega * (1 + 0.01 * np.sin(np.arange(n_frequencies)))
+    t = IrregularitySamples(omega, s.amplitude, s.phase)
+    np.testing.assert_allclose(t(x), _naive(t, x), rtol=0, atol=1e-12 * PAPER.std)
+
+
+def test_call_shapes_and_indexing():
+    s = PAPER.sample(4, seed=2, n_frequencies=64)
+    x = np.linspace(0, 40, 12).reshape(3, 4)
+    full = s(x)
+    assert full.shape == (4, 3, 4)
+    assert s(2.5).shape == (4,)
+    assert s(np.empty((0, 3))).shape == (4, 0, 3)
+    one = s[2]
+    assert one.squeeze and one.n_samples == 1
+    assert one(x).shape == (3, 4) and one(1.0).shape == ()
+    np.testing.assert_allclose(one(x), full[2], rtol=0, atol=1e-14 * PAPER.std)
+    np.testing.assert_allclose(s[-1](x), full[3], rtol=0, atol=1e-14 * PAPER.std)
+    part = s[1:3]
+    assert not part.squeeze and part(x).shape == (2, 3, 4)
+    np.testing.assert_allclose(part(x), full[1:3], rtol=0, atol=1e-14 * PAPER.std)
+    np.testing.assert_allclose(s[[0, 3]](x), full[[0, 3]], rtol=0, atol=1e-14 * PAPER.std)
+    assert one.on_grid(0.0, 0.5, 7).shape == (7,)
+    with pytest.raises(IndexError):
+        s[4]
+
+
+def test_call_chunked_over_points_matches_unchunked():
+    # more points than one 16 MB basis chunk holds (2K x P_c doubles): several chunks
+    s = PAPER.sample(2, seed=9)
+    x = np.linspace(-100.0, 2400.0, 1500)
+    got = s(x)
+    ref = np.concatenate([s(x[i : i + 100]) for i in range(0, x.size, 100)], axis=1)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * PAPER.std)
+
+
+@pytest.mark.parametrize(
+    "n_fft, dx, n_points, x0",
+    [
+        (8192, 0.2, 3000, 3.7),  # q_k = k < N: no folding, bins are a slice
+        (64, 2.0, 300, -5.1),  # K = 203 > N = 64, Nyquist pi/dx < omega_max: folding
+        (256, 0.5, 700, 12.0),  # n_points > N: periodic extension
+    ],
+)
+def test_on_grid_fft_path_equals_exact_evaluation(n_fft, dx, n_points, x0):
+    s = PAPER.sample(4, seed=11, period=n_fft * dx)
+    assert s.fft_length(dx) == n_fft
+    fft = s.on_grid(x0, dx, n_points, method="fft")
+    direct = s.on_grid(x0, dx, n_points, method="direct")
+    called = s(x0 + dx * np.arange(n_points))
+    assert fft.shape == (4, n_points)
+    np.testing.assert_array_equal(direct, called)
+    scale = np.max(np.abs(direct))
+    np.testing.assert_allclose(fft, direct, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_array_equal(s.on_grid(x0, dx, n_points), fft)  # auto picks the FFT
+
+
+def test_on_grid_falls_back_when_fft_does_not_apply():
+    s = PAPER.sample(3, seed=4)  # d_omega = 10/4096: 2 pi / (d_omega * 0.3) is not integer
+    assert s.fft_length(0.3) is None
+    with pytest.raises(ValueError, match="period"):
+        s.on_grid(0.0, 0.3, 100, method="fft")
+    np.testing.assert_array_equal(s.on_grid(1.0, 0.3, 100), s(1.0 + 0.3 * np.arange(100)))
+
+
+# --------------------------------------------------------------------------- statistics
+@pytest.fixture(scope="module")
+def ensemble():
+    """4000 samples (default K = 4096) at 12 base points 150 m apart and lags tau."""
+    taus = np.array([0.0, 0.5, 2.0, 5.0, 10.0, 20.0, 40.0])
+    bases = 150.0 * np.arange(12) + 3.3
+    s = PAPER.sample(4000, seed=20240601)
+    return taus, s(bases[:, None] + taus[None, :])  # (4000, 12, 7)
+
+
+def test_ensemble_mean_and_variance(ensemble):
+    taus, r = ensemble
+    n, sigma2 = r.shape[0], PAPER.band_variance
+    # zero mean: std of the sample mean is sigma / sqrt(N); 5-sigma bound
+    assert np.all(np.abs(r[:, :, 0].mean(axis=0)) < 5 * math.sqrt(sigma2 / n))
+    # per point: mean(r^2) of a zero-mean Gaussian has relative std sqrt(2/N) = 2.2 % for
+    # N = 4000; 5-sigma bound (11 %) at each of the 12 points
+    var_point = np.mean(r[:, :, 0] ** 2, axis=0)
+    np.testing.assert_allclose(var_point, sigma2, rtol=5 * math.sqrt(2 / n))
+    # pooled over the 12 points, 150 m apart (R(150)/R(0) ~ e^-15: independent estimates),
+    # relative std sqrt(2/(12 N)) = 0.65 %; 5-sigma bound 3.2 %
+    assert np.mean(var_point) == pytest.approx(sigma2, rel=5 * math.sqrt(2 / (12 * n)))
+
+
+def test_ensemble_correlation(ensemble):
+    taus, r = ensemble
+    n, n_bases = r.shape[0], r.shape[1]
+    r0 = r[:, :, :1]
+    estimate = np.mean(r0 * r, axis=(0, 1))  # pooled over samples and base points
+    target = PAPER.correlation(taus)
+    # std of a (zero-mean Gaussian) covariance estimate: sqrt((R(0)^2 + R(tau)^2) / N),
+    # N = 4000 * 12 pooled nearly independent products; 5-sigma bound
+    std = np.sqrt((PAPER.variance**2 + target**2) / (n * n_bases))
+    assert np.all(np.abs(estimate - target) < 5 * std), (estimate, target, std)
+    # the sign changes of R are reproduced (R(5) > 0 > R(10) for the paper values)
+    assert target[3] > 5 * std[3] and target[4] < -5 * std[4]
+
+
+def test_long_sample_welch_follows_psd():
+    # one sample on an FFT grid: dx = 0.25 m (Nyquist 4 pi rad/m > omega_max), 16.4 km
+    dx, n_fft = 0.25, 65536
+    s = PAPER.sample(1, seed=77, period=n_fft * dx)
+    r = s[0].on_grid(0.0, dx, n_fft)
+    assert r.shape == (n_fft,)
+    # Welch: Hann, 1024 m segments, 50 % overlap -> 31 segments; df = 1/1024 cycles/m
+    f, g_cyc = signal.welch(r, fs=1 / dx, window="hann", nperseg=4096, noverlap=2048)
+    omega = 2 * math.pi * f  # rad/m
+    g_rad = g_cyc / (2 * math.pi)  # one-sided density per rad/m: S_rad(w) = S_cyc(f)/(2 pi)
+    band = (omega >= 0.05) & (omega <= 5.0)  # ~810 bins
+    log_ratio = np.log(g_rad[band] / (2 * PAPER.psd(omega[band])))
+    # For a Gaussian process each Welch bin has about 2 x 31 x 0.9 ~ 56 degrees of freedom:
+    # relative std ~0.19 and log-bias ~ -1/56 = -0.02.  (An SRM sample, whose amplitudes
+    # are deterministic, scatters less: ~0.065 in log.)  Bounds use the Gaussian case.
+    assert np.std(log_ratio) < 0.3
+    # mean over ~800 bins (Hann: ~400 independent) has std ~0.01; bound +-0.1 (> 5 sigma)
+    assert abs(np.mean(log_ratio)) < 0.1
+    # averages of 16 adjacent bins (~8 independent; relative std ~0.19/sqrt(8) ~ 0.07)
+    # lie within a factor 1.5 of 2 S(omega) (~6 sigma), group by group
+    n_group = log_ratio.size // 16
+    grouped = (g_rad[band][: 16 * n_group].reshape(n_group, 16).mean(axis=1)) / (
+        2 * PAPER.psd(omega[band][: 16 * n_group]).reshape(n_group, 16).mean(axis=1)
+    )
+    assert np.all((grouped > 1 / 1.5) & (grouped < 1.5)), grouped
+    # over one full period the grid mean of r^2 is sum a_k^2 / 2 exactly (discrete
+    # orthogonality: all q_k = k < N/2), i.e. each SRM sample has the model variance
+    assert np.mean(r**2) == pytest.approx(s.variance, rel=1e-10)

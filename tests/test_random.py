@@ -1,0 +1,114 @@
+"""ETDM against the deterministic solvers and against a seeded Monte Carlo simulation."""
+
+import numpy as np
+import pytest
+
+import vbi
+from vbi import Irregularity, etdm, monte_carlo, paper_problem, simulate
+
+OUTPUTS = ["bridge_midspan", "body_bounce", "body_bounce_acc", "body_pitch", "contact_force"]
+
+
+@pytest.fixture(scope="module", params=["simplified", "conventional"])
+def etdm_case(request):
+    p = paper_problem(request.param)
+    return p, etdm(p, outputs=OUTPUTS)
+
+
+def test_etdm_mean_equals_smooth_deck_simulation(etdm_case):
+    p, stats = etdm_case
+    smooth = simulate(p, None, solver="direct", outputs=OUTPUTS)
+    for name in OUTPUTS:
+        scale = np.abs(smooth[name]).max()
+        assert np.abs(stats.mean[name] - smooth[name]).max() <= 1e-9 * scale, name
+
+
+def test_explicit_map_reproduces_simulation_of_a_sample(etdm_case):
+    p, stats = etdm_case
+    sample = Irregularity().sample(2, seed=11)
+    emap = stats.explicit_map
+    for solver in ("direct", "iteration"):
+        res = simulate(p, sample, solver=solver, outputs=OUTPUTS)
+        for name in OUTPUTS:
+            mapped = emap.response(name, sample)
+            scale = np.abs(res[name]).max()
+            assert np.abs(mapped - res[name]).max() <= 1e-8 * scale, (solver, name)
+    # F = A r + B: the map is affine in r
+    r = sample(p.axle_positions)
+    F0 = emap.forces(np.zeros_like(r[0]))
+    np.testing.assert_allclose(emap.forces(r[0]) + emap.forces(r[1]) - F0,
+                               emap.forces(r[0] + r[1]), atol=1e-6 * np.abs(F0).max())
+
+
+def test_contact_force_covariance_is_consistent(etdm_case):
+    p, stats = etdm_case
+    cov = stats.contact_force_covariance()
+    n, na = p.n_steps, p.vehicle.n_axles
+    assert cov.shape == (n * na, n * na)
+    np.testing.assert_allclose(np.sqrt(np.diag(cov)).reshape(n, na), stats.std["contact_force"][1:],
+                               rtol=1e-12)
+    np.testing.assert_allclose(cov, cov.T, rtol=0, atol=1e-9 * np.abs(cov).max())
+
+
+@pytest.fixture(scope="module")
+def mc_vs_etdm():
+    p = paper_problem("simplified")
+    names = ["bridge_midspan", "body_bounce", "body_bounce_acc"]
+    N = 2000
+    mc = monte_carlo(p, n_samples=N, seed=2024, solver="direct", outputs=names, progress=False)
+    return p, names, N, mc, etdm(p, outputs=names)
+
+
+def test_etdm_std_agrees_with_monte_carlo_within_sampling_error(mc_vs_etdm):
+    p, names, N, mc, ref = mc_vs_etdm
+    # a Gaussian sample std has relative standard error 1/sqrt(2(N − 1)); the time points
+    # are strongly correlated, so allow 4.5 standard errors at every instant
+    bound = 4.5 / np.sqrt(2 * (N - 1))
+    for name in names:
+        live = ref.std[name] > 0.05 * ref.std[name].max()
+        ratio = mc.std[name][live] / ref.std[name][live]
+        assert np.abs(ratio - 1).max() < bound, name
+        # and the means agree within 4.5 standard errors of a sample mean
+        err = np.abs(mc.mean[name] - ref.mean[name])[live]
+        assert np.all(err < 4.5 * ref.std[name][live] / np.sqrt(N)), name
+
+
+def test_monte_carlo_is_reproducible_and_batch_independent():
+    p = paper_problem("simplified", dt=0.05)
+    a = monte_carlo(p, n_samples=40, seed=5, solver="direct", outputs=["body_bounce"], progress=False)
+    b = monte_carlo(p, n_samples=40, seed=5, solver="direct", outputs=["body_bounce"],
+                    batch_size=7, progress=False)
+    c = monte_carlo(p, n_samples=40, seed=6, solver="direct", outputs=["body_bounce"], progress=False)
+    np.testing.assert_allclose(a.std["body_bounce"], b.std["body_bounce"], rtol=1e-10)
+    assert not np.allclose(a.std["body_bounce"], c.std["body_bounce"])
+    again = monte_carlo(p, n_samples=40, seed=5, solver="direct", outputs=["body_bounce"],
+                        progress=False)
+    np.testing.assert_array_equal(a.std["body_bounce"], again.std["body_bounce"])
+
+
+def test_monte_carlo_iteration_equals_direct():
+    p = paper_problem("conventional", dt=0.04)
+    kw = dict(n_samples=20, seed=1, outputs=["bridge_midspan", "body_bounce_acc"], progress=False)
+    d = monte_carlo(p, solver="direct", **kw)
+    i = monte_carlo(p, solver="iteration", **kw)
+    for name in kw["outputs"]:
+        np.testing.assert_allclose(i.std[name], d.std[name], rtol=1e-6, atol=1e-9 * d.std[name].max())
+
+
+def test_bad_random_input():
+    p = paper_problem("simplified", dt=0.05)
+    with pytest.raises(ValueError, match="n_samples must be an integer >= 2"):
+        monte_carlo(p, n_samples=1, progress=False)
+    with pytest.raises(ValueError, match="unknown output 'body_yaw'"):
+        etdm(p, outputs=["body_yaw"])
+    with pytest.raises(ValueError, match="unknown output"):
+        monte_carlo(p, n_samples=4, outputs=["nope"], progress=False)
+    with pytest.raises(ValueError, match="beta must be a finite number > 0"):
+        Irregularity(beta=-0.1)
+    with pytest.raises(ValueError, match="gamma must be a finite number > 0"):
+        Irregularity(gamma=0.0)
+    with pytest.raises(ValueError, match=r"ETDM for this problem needs about .* GiB .* use a larger dt"):
+        etdm(p, max_memory=1e6)
+    with pytest.raises(ValueError, match="irregularity must be a vbi.Irregularity"):
+        etdm(p, irregularity="white noise")
+    assert vbi.etdm_memory_estimate(paper_problem("simplified", dt=0.001)) > 4e9

@@ -1,0 +1,325 @@
+"""The explicit time-domain method (ETDM) for the coupled system, Sections 5.1–5.4.
+
+The nine steps of Section 5.4, and how each is done here:
+
+1–3. Unit impulses on each wheelset give the vehicle's coefficient matrices (Eqs. 37–38)
+     and from them A_v,w (Eq. 43). The vehicle is time invariant, so one impulse per
+     wheel at ``t_1`` suffices: ``A_v(j, p) = h_v[j − p]`` and A_v,w is block Toeplitz.
+4–6. Unit impulses at the contact points give the bridge's coefficient matrices (Eq. 39)
+     and A_b,w (Eq. 44). In modal coordinates the impulse response of every mode is
+     one scalar sequence ``g_m[k]``; only the load's position changes with ``p``:
+     ``A_b,w[(j, a), (p, b)] = Σ_m φ_m(x_a(t_j)) g_m[j − p] φ_m(x_b(t_p))``.
+7.   Compatibility (Eq. 42) gives ``F = A r + B`` (Eqs. 45–46) with
+     ``A = D⁻¹``, ``D = A_v,w + A_b,w + I/k``, ``B = −A A_b,w G`` (signs: the bridge carries
+     ``−(G + F)``, see the README). D is block lower triangular (causality); scaling each
+     block row by its diagonal block's inverse makes it unit lower triangular, so A is
+     applied by one triangular solve, never formed.
+8.   ``E(F) = A E(r) + B`` (Eq. 47) and ``cov(F) = A cov(r) Aᵀ`` (Eq. 48), with cov(r) of
+     Eqs. 49–51 from the closed-form correlation R(τ) at the axle-position differences.
+     cov(r) has low numerical rank (the field is smooth); a rank-revealing pivoted
+     Cholesky factor ``cov(r) ≈ U Uᵀ`` (LAPACK ``dpstrf``) gives ``cov(F) = Z Zᵀ``,
+     ``Z = A U``.
+9.   Only the requested responses are formed (Eqs. 52–55): each is a row matrix Ã
+     (n × n·n_axles) acting on F, so its mean is ``Ã E(F)`` (+ gravity for the bridge)
+     and its standard deviation the row norms of ``Ã Z``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Iterable
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.linalg.lapack import dpstrf
+
+from ._validation import positive
+from .coupled import evaluate_profile
+from .irregularity import Irregularity
+from .outputs import OutputSpec, parse_outputs
+from .problem import Problem
+from .statistics import Statistics
+
+__all__ = ["etdm", "explicit_map", "ExplicitMap", "etdm_memory_estimate"]
+
+
+def etdm_memory_estimate(problem: Problem, n_outputs: int = 6) -> int:
+    """Peak bytes ETDM allocates for ``problem``: about 4 (N × N) matrices, N = n·n_axles."""
+    n, na = problem.n_steps, problem.vehicle.n_axles
+    N = n * na
+    return int(8 * (4 * N * N + n_outputs * n * N + 2 * N * problem.n_modes))
+
+
+def _available_memory() -> int:
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        return 8 * 2**30
+
+
+def _check_memory(problem: Problem, n_outputs: int, max_memory: float | None) -> None:
+    need = etdm_memory_estimate(problem, n_outputs)
+    limit = 0.7 * _available_memory() if max_memory is None else positive("max_memory", max_memory, "bytes")
+    if need > limit:
+        n, na = problem.n_steps, problem.vehicle.n_axles
+        raise ValueError(
+            f"ETDM for this problem needs about {need / 2**30:.1f} GiB (N = n_steps × n_axles "
+            f"= {n} × {na} = {n * na} unknown contact forces, four N × N matrices), more than "
+            f"the {limit / 2**30:.1f} GiB allowed; use a larger dt or a shorter duration, or "
+            f"raise max_memory")
+
+
+def _impulse_responses(integrator, n_inputs_to_dofs: np.ndarray, n_steps: int):
+    """Responses (y, ẏ, ÿ) at t_1 … t_n to unit loads at t_1, one batch entry per input.
+
+    ``n_inputs_to_dofs`` (n_inputs, n_dof) maps each unit input to a load vector.
+    Returns three arrays (n_steps, n_inputs, n_dof): index k is the lag j − p.
+    """
+    n_in, n_dof = n_inputs_to_dofs.shape
+    f = np.zeros((n_in, n_steps + 1, n_dof))
+    f[:, 1, :] = n_inputs_to_dofs
+    zero = np.zeros((n_in, n_dof))
+    Y, V, A = integrator.run(f, y0=zero, v0=zero, a0=zero)
+    return tuple(np.ascontiguousarray(X[:, 1:, :].transpose(1, 0, 2)) for X in (Y, V, A))
+
+
+def _toeplitz_rows(kernel: np.ndarray) -> np.ndarray:
+    """Block-Toeplitz causal map: ``out[j, p, b] = kernel[j − p, b]`` for j ≥ p, else 0.
+
+    kernel : (n, n_in) → (n, n · n_in)
+    """
+    n, n_in = kernel.shape
+    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
+    out = kernel[np.clip(lag, 0, None)]  # (n, n, n_in)
+    out[lag < 0] = 0.0
+    return out.reshape(n, n * n_in)
+
+
+class ExplicitMap:
+    """The explicit map of the coupled system, ``F = A r + B`` (Eqs. 45–46), and output rows.
+
+    Built by :func:`explicit_map`; apply it to any irregularity sample with
+    :meth:`forces` and :meth:`response`.
+    """
+
+    def __init__(self, problem: Problem, specs: tuple[OutputSpec, ...]):
+        self.problem = problem
+        self.specs = specs
+        vehicle, n = problem.vehicle, problem.n_steps
+        na = vehicle.n_axles
+        self.n_steps, self.n_axles, self.N = n, na, n * na
+        # Steps 1–3: vehicle impulse responses, A_v,w (Eq. 43)
+        self._hv = _impulse_responses(problem.vehicle_integrator, vehicle.L.T, n)
+        hw = self._hv[0][:, :, list(vehicle.wheel_dofs)]  # (lag, source b, wheel a)
+        A_vw = _toeplitz_rows(hw.transpose(0, 2, 1).reshape(n, na * na))  # (n, n·na·na)
+        A_vw = A_vw.reshape(n, n, na, na).transpose(0, 2, 1, 3).reshape(self.N, self.N)
+        # Steps 4–6: bridge modal impulse responses, A_b,w (Eq. 44)
+        m = problem.n_modes
+        # modes are uncoupled: one batch entry loading every mode at once gives all g_m
+        self._gb = tuple(g[:, 0, :] for g in
+                         _impulse_responses(problem.bridge_integrator, np.ones((1, m)), n))
+        phi = problem.contact_modes[1:]  # (n, na, m) at t_1 … t_n
+        self._phi = phi
+        D = A_vw
+        del A_vw
+        D4 = D.reshape(n, na, n, na)
+        g0 = self._gb[0]
+        for k in range(n):
+            blocks = (phi[k:] * g0[k]) @ phi[: n - k].transpose(0, 2, 1)  # (n−k, a, b)
+            D4[np.arange(k, n), :, np.arange(n - k), :] += blocks
+        self.A_bw_G = self._bridge_contact(np.broadcast_to(vehicle.axle_loads, (n, na)))
+        D[np.diag_indices(self.N)] += 1.0 / problem.contact_stiffness
+        # Step 7: D block lower triangular → unit lower triangular after block scaling
+        self._diag_inv = np.linalg.inv(D4[np.arange(n), :, np.arange(n), :])  # (n, na, na)
+        for j in range(n):  # scale block row j by Δ_j⁻¹
+            D4[j] = np.tensordot(self._diag_inv[j], D4[j], axes=(1, 0))
+        self._L = D
+        self.B = self.forces_from_rhs(-self.A_bw_G)  # Eq. 46, (n, na)
+        self._rows: dict[str, np.ndarray] = {}
+
+    # ------------------------------------------------------------------ the map
+    def _bridge_contact(self, load: np.ndarray) -> np.ndarray:
+        """Contact-point deflections ``A_b,w @ load`` for loads (…, n, na) upward."""
+        fm = np.einsum("jam,...ja->...jm", self._phi, load)
+        n = self.n_steps
+        q = np.zeros(fm.shape)
+        g = self._gb[0]
+        for j in range(n):  # causal modal convolution
+            q[..., j, :] = np.einsum("km,...km->...m", g[: j + 1][::-1], fm[..., : j + 1, :])
+        return np.einsum("jam,...jm->...ja", self._phi, q)
+
+    def forces_from_rhs(self, rhs: np.ndarray) -> np.ndarray:
+        """Solve ``D F = rhs`` for rhs (…, n, na) or (N, q) columns."""
+        rhs = np.asarray(rhs, dtype=float)
+        if rhs.ndim >= 2 and rhs.shape[-2:] == (self.n_steps, self.n_axles):
+            lead = rhs.shape[:-2]
+            cols = rhs.reshape(-1, self.N).T
+            out = self._solve(cols)
+            return out.T.reshape(lead + (self.n_steps, self.n_axles))
+        return self._solve(rhs)
+
+    def _solve(self, cols: np.ndarray) -> np.ndarray:
+        n, na = self.n_steps, self.n_axles
+        scaled = np.einsum("jab,jbq->jaq", self._diag_inv, cols.reshape(n, na, -1))
+        return sla.solve_triangular(self._L, scaled.reshape(self.N, -1), lower=True,
+                                    unit_diagonal=True, check_finite=False)
+
+    def forces(self, r) -> np.ndarray:
+        """Contact forces F(t_1 … t_n) = A r + B for irregularity values or a profile.
+
+        Parameters
+        ----------
+        r : callable, (…, n + 1, n_axles) or (…, n, n_axles) array
+            A profile r(x) (m), or its values at the contact points.
+
+        Returns
+        -------
+        (…, n + 1, n_axles) ndarray, N, with F_0 = 0.
+        """
+        r = self._contact_values(r)
+        F = self.forces_from_rhs(r) + self.B
+        return np.concatenate([np.zeros(F.shape[:-2] + (1, self.n_axles)), F], axis=-2)
+
+    def _contact_values(self, r) -> np.ndarray:
+        if callable(r) or r is None:
+            r = evaluate_profile(self.problem, r)
+        r = np.asarray(r, dtype=float)
+        if r.shape[-2] == self.n_steps + 1:
+            r = r[..., 1:, :]
+        if r.shape[-2:] != (self.n_steps, self.n_axles):
+            raise ValueError(f"r must have shape (..., {self.n_steps + 1}, {self.n_axles}), got {r.shape}")
+        return r
+
+    # ------------------------------------------------------------------ output rows
+    def rows(self, spec: OutputSpec) -> np.ndarray:
+        """Ã of Eqs. 52–53 for one output: (n, n·n_axles), so y(t_1 … t_n) = Ã F (+ c)."""
+        if spec.name in self._rows:
+            return self._rows[spec.name]
+        n, na = self.n_steps, self.n_axles
+        if spec.kind == "vehicle":
+            kernel = self._hv[spec.order][:, :, spec.index]  # (lag, source b)
+            rows = _toeplitz_rows(kernel)
+        elif spec.kind == "bridge":
+            phi_x = self.problem.bridge_modal_values(np.array(spec.x))  # (m,)
+            weights = self._gb[spec.order] * phi_x  # (lag, m)
+            P = self._phi.reshape(n * na, -1) @ weights.T  # ((p, b), lag)
+            P = P.reshape(n, na, n)
+            lag = np.arange(n)[:, None] - np.arange(n)[None, :]
+            rows = P[np.arange(n)[None, :], :, np.clip(lag, 0, None)]  # (j, p, b)
+            rows[lag < 0] = 0.0
+            rows = -rows.reshape(n, n * na)  # the bridge carries −F
+        else:
+            raise ValueError("contact forces have no output rows; they are F itself")
+        self._rows[spec.name] = rows
+        return rows
+
+    def gravity_part(self, spec: OutputSpec) -> np.ndarray:
+        """The deterministic part of a bridge output due to the axle loads G, (n,)."""
+        if spec.kind != "bridge":
+            return np.zeros(self.n_steps)
+        G = np.broadcast_to(self.problem.vehicle.axle_loads, (self.n_steps, self.n_axles))
+        return self.rows(spec) @ G.reshape(-1)
+
+    def response(self, name: str, r) -> np.ndarray:
+        """History of output ``name`` for a sample r (see :meth:`forces`): (…, n + 1[, na])."""
+        spec = next((s for s in self.specs if s.name == name), None)
+        if spec is None:
+            spec = parse_outputs(self.problem, [name])[0]
+        F = self.forces(r)
+        if spec.kind == "contact":
+            return F
+        flat = F[..., 1:, :].reshape(F.shape[:-2] + (self.N,))
+        y = flat @ self.rows(spec).T + self.gravity_part(spec)
+        return np.concatenate([np.zeros(y.shape[:-1] + (1,)), y], axis=-1)
+
+
+def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
+                 max_memory: float | None = None) -> ExplicitMap:
+    """Build the explicit map ``F = A r + B`` (Steps 1–7) for ``problem``."""
+    if not isinstance(problem, Problem):
+        raise ValueError(f"problem must be a vbi.Problem, got {type(problem).__name__}")
+    specs = parse_outputs(problem, outputs)
+    _check_memory(problem, len(specs), max_memory)
+    return ExplicitMap(problem, specs)
+
+
+def irregularity_covariance_factor(problem: Problem, irregularity: Irregularity,
+                                   rtol: float = 1e-12) -> np.ndarray:
+    """U (N × q) with ``cov(r_{1−n}) ≈ U Uᵀ`` (Eqs. 49–51), by pivoted Cholesky.
+
+    cov(r) is block Toeplitz: the (a, b) block at steps (j, p) is
+    ``R(v (t_j − t_p) − d_a + d_b)``, so R is evaluated on 2n − 1 lags per axle pair only.
+    Pivots below ``rtol · R(0)`` are dropped.
+    """
+    n, na = problem.n_steps, problem.vehicle.n_axles
+    h = problem.speed * problem.dt
+    d = problem.vehicle.axle_offsets
+    lags = np.arange(-(n - 1), n)
+    tau = h * lags[:, None, None] - d[None, :, None] + d[None, None, :]  # (2n−1, a, b)
+    R = irregularity.correlation(tau)
+    j = np.arange(n)
+    C = R[(j[:, None] - j[None, :]) + n - 1]  # (j, p, a, b)
+    C = C.transpose(0, 2, 1, 3).reshape(n * na, n * na)
+    c, piv, rank, info = dpstrf(C, lower=1, tol=rtol * float(irregularity.variance), overwrite_a=1)
+    if info < 0:  # pragma: no cover
+        raise RuntimeError(f"dpstrf failed (info={info})")
+    # dpstrf: Pᵀ C P = L Lᵀ with L = tril(c)[:, :rank], P the permutation piv (1-based)
+    U = np.empty((n * na, rank))
+    U[piv - 1] = np.tril(c[:, :rank])
+    return U
+
+
+def etdm(problem: Problem, irregularity: Irregularity | None = None,
+         outputs: Iterable[str] | None = None, max_memory: float | None = None,
+         rank_rtol: float = 1e-12) -> Statistics:
+    """Means and standard deviations of responses by the explicit time-domain method.
+
+    Parameters
+    ----------
+    problem : Problem
+    irregularity : Irregularity, optional
+        Random deck irregularity (default: Eq. 56 with the paper's parameters).
+    outputs : iterable of str, optional
+        Response names (see :mod:`vbi.outputs`); only these are formed.
+    max_memory : float, optional
+        Bytes ETDM may use; default 70 % of the available memory. A larger problem is
+        refused with a ValueError saying how large it is.
+    rank_rtol : float
+        Pivots of cov(r) below ``rank_rtol · R(0)`` are dropped.
+
+    Returns
+    -------
+    Statistics
+        ``mean`` and ``std`` of every output at t_0 … t_n, the contact-force covariance
+        factor and the :class:`ExplicitMap` (``.explicit_map``).
+    """
+    start = time.perf_counter()
+    irregularity = Irregularity() if irregularity is None else irregularity
+    if not isinstance(irregularity, Irregularity):
+        raise ValueError(f"irregularity must be a vbi.Irregularity, got {type(irregularity).__name__}")
+    positive("rank_rtol", rank_rtol)
+    emap = explicit_map(problem, outputs, max_memory)
+    U = irregularity_covariance_factor(problem, irregularity, rank_rtol)
+    Z = emap.forces_from_rhs(U)  # (N, q): cov(F) = Z Zᵀ, Eq. 48
+    EF = emap.B  # Eq. 47 with E(r) = 0: (n, na)
+    n, na = emap.n_steps, emap.n_axles
+    zero = np.zeros(1)
+    mean, std = {}, {}
+    for spec in emap.specs:
+        if spec.kind == "contact":
+            mean[spec.name] = np.vstack([np.zeros((1, na)), EF])
+            sd = np.sqrt(np.einsum("iq,iq->i", Z, Z)).reshape(n, na)
+            std[spec.name] = np.vstack([np.zeros((1, na)), sd])
+            continue
+        rows = emap.rows(spec)  # Ã of Eqs. 52–53
+        mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
+        Y = rows @ Z
+        sd = np.sqrt(np.einsum("jq,jq->j", Y, Y))  # Eqs. 54–55, variance
+        mean[spec.name] = np.concatenate([zero, mu])
+        std[spec.name] = np.concatenate([zero, sd])
+    return Statistics(
+        t=problem.t, mean=mean, std=std, method="etdm", elapsed=time.perf_counter() - start,
+        info={"covariance_rank": Z.shape[1], "n_unknowns": emap.N},
+        contact_force_factor=Z, explicit_map=emap,
+    )
