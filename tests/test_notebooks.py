@@ -1,0 +1,74 @@
+"""The committed notebooks are clean, parameterised, and write their figures.
+
+nbval runs every notebook as committed (``pytest`` collects ``notebooks/`` with
+``--nbval-lax``); here each one is also run by papermill, with quick parameters, into a
+temporary folder, and must write the figures it promises. Nothing tracked is modified.
+"""
+
+import ast
+from pathlib import Path
+
+import nbformat
+import pytest
+
+NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
+
+#: notebook → (quick parameters for the test, figures it must write)
+EXPECTED = {
+    "01_vehicle_model_figs01-06.ipynb": ({}, [
+        "fig01_vehicle_model.png", "fig02_free_body_conventional.png",
+        "fig03_free_body_simplified.png", "fig04_unit_impulse.png", "fig05_flowchart.png",
+        "fig06_coupled_system.png"]),
+    "02_derivation.ipynb": ({}, ["figS1_vehicle_modes.png"]),
+    "03_deterministic_figs07-12.ipynb": ({"dt": 0.05}, [
+        "fig07_irregularity_sample.png", "fig08_midspan_displacement.png",
+        "fig09_body_displacement.png", "fig10_body_acceleration.png", "fig11_body_pitch.png",
+        "fig12_body_pitch_acceleration.png"]),
+    "04_random_figs13-18.ipynb": ({"dt": 0.05, "n_samples": 20, "mc_solver": "direct"}, [
+        "fig13_mean_midspan_displacement.png", "fig14_std_midspan_displacement.png",
+        "fig15_mean_body_displacement.png", "fig16_std_body_displacement.png",
+        "fig17_mean_body_acceleration.png", "fig18_std_body_acceleration.png",
+        "table1_parameters.png", "timing_etdm_vs_mcs.png"]),
+    "05_beyond_the_paper.ipynb": ({"speeds": [20.0, 40.0], "dt": 0.05, "n_total": 40,
+                                   "n_values": [10, 20]},
+                                  ["figS2_speed_sweep.png", "figS3_mc_convergence.png"]),
+}
+
+
+def test_every_notebook_is_listed():
+    assert sorted(p.name for p in NOTEBOOKS.glob("*.ipynb")) == sorted(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_notebook_is_stripped_with_one_literal_parameters_cell(name):
+    nb = nbformat.read(NOTEBOOKS / name, as_version=4)
+    assert nb.metadata["kernelspec"]["name"] == "python3"
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    for cell in code:
+        assert cell.outputs == [] and cell.execution_count is None, "commit notebooks stripped"
+    tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+    assert len(tagged) == 1 and tagged[0] is code[0], "the first code cell, and only it, is 'parameters'"
+    tree = ast.parse(tagged[0].source)
+    names = []
+    for node in tree.body:
+        assert isinstance(node, ast.Assign), "parameters cell holds assignments only"
+        ast.literal_eval(node.value)  # literals only: papermill replaces this cell
+        names += [t.id for t in node.targets]
+    assert "output_dir" in names
+    quick, _ = EXPECTED[name]
+    assert set(quick) <= set(names)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_papermill_run_writes_the_figures(name, tmp_path):
+    import papermill as pm
+
+    quick, figures = EXPECTED[name]
+    out = tmp_path / "figures"
+    pm.execute_notebook(str(NOTEBOOKS / name), str(tmp_path / name),
+                        parameters={"output_dir": str(out), **quick}, cwd=str(NOTEBOOKS),
+                        kernel_name="python3", progress_bar=False, execution_timeout=600)
+    written = sorted(p.name for p in out.glob("*.png"))
+    assert written == sorted(figures)
+    for f in figures:
+        assert (out / f).stat().st_size > 10_000, f"{f} looks empty"

@@ -1,0 +1,236 @@
+"""Plotting helpers for the workbook: time histories, statistics, tables, timings.
+
+Every function takes ``ax=None`` (a new figure is made when None) and returns the Axes;
+nothing here calls ``plt.show()`` or selects a backend. :func:`save_figure` writes PNGs
+without a software tag, so rerunning a notebook on the same machine gives the same bytes.
+Curve styles follow the paper: ETDM as lines, Monte Carlo as markers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+__all__ = [
+    "OUTPUT_LABELS", "MODEL_STYLE", "style", "save_figure", "plot_histories",
+    "plot_statistic", "plot_irregularity", "plot_parameter_table", "plot_timings",
+    "plot_speed_sweep", "plot_mc_convergence", "output_label", "apply_style",
+]
+
+
+@dataclass(frozen=True)
+class _Label:
+    title: str
+    unit: str
+    scale: float  # multiply SI values by this for display
+
+
+#: Display name, unit and scale of the standard outputs.
+OUTPUT_LABELS = {
+    "bridge_midspan": _Label("Mid-span deflection", "mm", 1e3),
+    "bridge_midspan_acc": _Label("Mid-span acceleration", "m/s²", 1.0),
+    "body_bounce": _Label("Car-body vertical displacement", "mm", 1e3),
+    "body_bounce_acc": _Label("Car-body vertical acceleration", "m/s²", 1.0),
+    "body_pitch": _Label("Car-body angular displacement", "mrad", 1e3),
+    "body_pitch_acc": _Label("Car-body angular acceleration", "rad/s²", 1.0),
+    "contact_force": _Label("Contact force", "kN", 1e-3),
+}
+
+#: Colour and line style of each vehicle model, used in every figure.
+MODEL_STYLE = {
+    "conventional": dict(color="#1f5a99", lw=1.6, ls="-"),
+    "simplified": dict(color="#d1495b", lw=1.3, ls="--"),
+    "monte_carlo": dict(color="#222222", marker="o", ms=3.2, mfc="none", mew=0.8, ls="none"),
+}
+
+_RC = {
+    "figure.figsize": (6.4, 3.6), "figure.dpi": 110, "savefig.dpi": 150,
+    "font.size": 10, "axes.titlesize": 10.5, "axes.labelsize": 10, "legend.fontsize": 9,
+    "axes.grid": True, "grid.alpha": 0.3, "grid.linewidth": 0.6,
+    "axes.spines.top": False, "axes.spines.right": False, "legend.frameon": False,
+}
+
+
+@contextmanager
+def style():
+    """The workbook's matplotlib style, as a context manager."""
+    with plt.rc_context(_RC):
+        yield
+
+
+def output_label(name: str) -> _Label:
+    """Display name, unit and scale of an output (SI and unscaled if unknown)."""
+    return OUTPUT_LABELS.get(name, _Label(name, "SI", 1.0))
+
+
+def _axes(ax, figsize=None):
+    if ax is None:
+        _, ax = plt.subplots(figsize=figsize or _RC["figure.figsize"], layout="constrained")
+    return ax
+
+
+def save_figure(fig_or_ax, path: str | Path, dpi: int = 150) -> Path:
+    """Save a figure as PNG without metadata that changes from run to run; return the path."""
+    fig = fig_or_ax.figure if hasattr(fig_or_ax, "figure") and not hasattr(fig_or_ax, "savefig") else fig_or_ax
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, metadata={"Software": None}, bbox_inches="tight", pad_inches=0.05)
+    return path
+
+
+def plot_histories(t, curves: Mapping[str, np.ndarray], name: str, ax=None,
+                   magnify: Mapping[str, float] | None = None, title: str | None = None):
+    """Time histories of one output for several models.
+
+    Parameters
+    ----------
+    t : (n + 1,) array, s
+    curves : mapping label → (n + 1,) array (SI); labels "conventional"/"simplified" get
+        the models' styles.
+    name : str
+        Output name (sets the axis label and unit).
+    magnify : mapping label → factor, optional
+        Multiply a curve for display, as the paper does for the conventional pitch (× 100).
+    """
+    ax = _axes(ax)
+    lab = output_label(name)
+    for label, y in curves.items():
+        k = (magnify or {}).get(label, 1.0)
+        text = label if k == 1 else f"{label} (× {k:g})"
+        ax.plot(t, np.asarray(y) * lab.scale * k, label=text, **MODEL_STYLE.get(label, {}))
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel(f"{lab.title} ({lab.unit})")
+    ax.set_xlim(t[0], t[-1])
+    ax.set_title(title or lab.title)
+    ax.legend(loc="best")
+    return ax
+
+
+def plot_statistic(stats: Mapping[str, object], name: str, which: str = "std", ax=None,
+                   absolute: bool = True, marker_every: int = 6, title: str | None = None):
+    """Mean or standard deviation of an output from several analyses.
+
+    Parameters
+    ----------
+    stats : mapping label → vbi.Statistics
+        Labels like "ETDM, conventional", "ETDM, simplified", "MCS, simplified"; a
+        Monte Carlo result (``method == "monte_carlo"``) is drawn with markers.
+    which : {"mean", "std"}
+    absolute : bool
+        Plot |mean| as the paper does (the bridge deflects downward).
+    """
+    if which not in ("mean", "std"):
+        raise ValueError(f"which must be 'mean' or 'std', got {which!r}")
+    ax = _axes(ax)
+    lab = output_label(name)
+    for label, s in stats.items():
+        y = getattr(s, which)[name] * lab.scale
+        if which == "mean" and absolute:
+            y = np.abs(y)
+        if s.method == "monte_carlo":
+            st = MODEL_STYLE["monte_carlo"]
+            ax.plot(s.t[::marker_every], y[::marker_every], label=label, **st)
+        else:
+            model = "conventional" if "conventional" in label else "simplified"
+            ax.plot(s.t, y, label=label, **MODEL_STYLE[model])
+    kind = "Absolute mean" if (which == "mean" and absolute) else ("Mean" if which == "mean"
+                                                                   else "Standard deviation")
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel(f"{kind} ({lab.unit})")
+    first = next(iter(stats.values()))
+    ax.set_xlim(first.t[0], first.t[-1])
+    ax.set_title(title or f"{kind} of the {lab.title.lower()}")
+    ax.legend(loc="best")
+    return ax
+
+
+def plot_irregularity(x, r, ax=None, bridge_length: float | None = None):
+    """An irregularity sample r(x) (m) over the path, in mm, with the span shaded."""
+    ax = _axes(ax, (6.4, 3.0))
+    ax.plot(x, np.asarray(r) * 1e3, color="#3d5a80", lw=1.0)
+    if bridge_length is not None:
+        ax.axvspan(0, bridge_length, color="#d9d4c7", alpha=0.35, lw=0, label="bridge span")
+        ax.legend(loc="upper right")
+    ax.set_xlabel("Position x (m)")
+    ax.set_ylabel("Irregularity r(x) (mm)")
+    ax.set_xlim(x[0], x[-1])
+    ax.set_title("An irregularity sample (Eq. 56)")
+    return ax
+
+
+def plot_parameter_table(rows: Sequence[Sequence[str]], ax=None, title: str = "Table 1"):
+    """Render a table of strings (first row: header) as a figure."""
+    ax = _axes(ax, (8.6, 0.32 * len(rows) + 0.6))
+    ax.axis("off")
+    table = ax.table(cellText=[list(r) for r in rows[1:]], colLabels=list(rows[0]),
+                     loc="center", cellLoc="left", colLoc="left")
+    table.auto_set_font_size(False)
+    table.set_fontsize(8.5)
+    table.scale(1.0, 1.3)
+    for (row, _), cell in table.get_celld().items():
+        cell.set_edgecolor("#c8c8c8")
+        if row == 0:
+            cell.set_facecolor("#e6ecf2")
+            cell.set_text_props(weight="bold")
+    table.auto_set_column_width(list(range(len(rows[0]))))
+    ax.set_title(title, loc="left", fontsize=10.5)
+    return ax
+
+
+def plot_timings(measured: Mapping[str, float], paper: Mapping[str, float], ax=None):
+    """Horizontal bars of run times (log scale): this run beside the paper's."""
+    ax = _axes(ax, (6.8, 0.55 * (len(measured) + len(paper)) + 1.0))
+    labels = [f"{k} (paper)" for k in paper] + [f"{k} (vbi, this run)" for k in measured]
+    values = list(paper.values()) + list(measured.values())
+    colors = ["#b9c6d3"] * len(paper) + ["#1f5a99"] * len(measured)
+    y = np.arange(len(values))[::-1]
+    ax.barh(y, values, color=colors, height=0.6)
+    for yi, v in zip(y, values):
+        ax.text(v * 1.15, yi, f"{v:.3g} s", va="center", fontsize=9)
+    ax.set_yticks(y, labels)
+    ax.set_xscale("log")
+    ax.set_xlim(min(values) / 3, max(values) * 12)
+    ax.set_xlabel("Wall-clock time (s, log scale)")
+    ax.set_title("Run time: ETDM and Monte Carlo (N = 1000)")
+    ax.grid(axis="y", visible=False)
+    return ax
+
+
+def plot_speed_sweep(speeds, peak_std: Mapping[str, Mapping[str, np.ndarray]], name: str, ax=None):
+    """Peak standard deviation of an output against speed, one curve per model."""
+    ax = _axes(ax, (4.6, 3.4))
+    lab = output_label(name)
+    for model, values in peak_std.items():
+        st = dict(MODEL_STYLE[model])
+        ax.plot(speeds, np.asarray(values[name]) * lab.scale, marker="o", ms=3.5, label=model, **st)
+    ax.set_xlabel("Speed v (m/s)")
+    ax.set_ylabel(f"Peak std ({lab.unit})")
+    ax.set_title(lab.title)
+    ax.legend(loc="best")
+    return ax
+
+
+def plot_mc_convergence(n_values, errors: Mapping[str, np.ndarray], ax=None):
+    """Relative error of the Monte Carlo standard deviation against N (log–log)."""
+    ax = _axes(ax, (5.6, 3.8))
+    n_values = np.asarray(n_values, dtype=float)
+    markers = "osd^v"
+    for (name, err), mk in zip(errors.items(), markers):
+        ax.loglog(n_values, err, marker=mk, ms=4, lw=1.2, label=output_label(name).title)
+    ref = 1 / np.sqrt(2 * (n_values - 1))
+    ax.loglog(n_values, ref, color="#777777", ls=":", lw=1.4, label=r"$1/\sqrt{2(N-1)}$")
+    ax.set_xlabel("Monte Carlo sample size N")
+    ax.set_ylabel(r"RMS of $\sigma_{MCS}/\sigma_{ETDM} - 1$")
+    ax.set_title("Monte Carlo error against N, ETDM as reference")
+    ax.legend(loc="best", fontsize=8.5)
+    return ax
+
+
+def apply_style() -> None:
+    """Make the workbook's style the default for the rest of the session (notebooks)."""
+    plt.rcParams.update(_RC)

@@ -1,0 +1,101 @@
+"""Studies built on the solvers: what the workbook's notebooks call.
+
+* :func:`compare_models` — the deterministic comparison of Figs. 8–12;
+* :func:`speed_sweep` — peak standard deviations against speed by ETDM;
+* :func:`mc_convergence` — the Monte Carlo error against N, with ETDM as reference;
+* :func:`table1_rows` — Table 1 from the shipped parameters.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from ._validation import integer_at_least
+from .coupled import SimulationResult, simulate
+from .etdm import etdm
+from .irregularity import Irregularity
+from .montecarlo import monte_carlo
+from .parameters import PAPER, VEHICLE_PARAMETER_NAMES
+from .problem import Problem, paper_problem
+from .statistics import Statistics
+
+__all__ = ["compare_models", "speed_sweep", "mc_convergence", "table1_rows"]
+
+
+def compare_models(profile, models: Sequence[str] = ("conventional", "simplified"),
+                   solver: str = "iteration", **problem_kwargs) -> dict[str, SimulationResult]:
+    """Run the paper example once per vehicle model on the same profile r(x)."""
+    return {m: simulate(paper_problem(m, **problem_kwargs), profile, solver=solver)
+            for m in models}
+
+
+def speed_sweep(speeds: Iterable[float], models: Sequence[str] = ("conventional", "simplified"),
+                outputs: Sequence[str] = ("bridge_midspan", "body_bounce", "body_bounce_acc"),
+                irregularity: Irregularity | None = None, progress: bool = False,
+                **problem_kwargs) -> dict[str, dict[str, np.ndarray]]:
+    """Peak (over time) ETDM standard deviation of each output at each speed.
+
+    Returns
+    -------
+    dict model → dict output → (n_speeds,) array, SI units.
+    """
+    from tqdm.auto import tqdm
+
+    speeds = [float(v) for v in speeds]
+    out = {m: {name: np.empty(len(speeds)) for name in outputs} for m in models}
+    jobs = [(m, i, v) for m in models for i, v in enumerate(speeds)]
+    for m, i, v in tqdm(jobs, disable=not progress, desc="ETDM speed sweep", leave=False):
+        stats = etdm(paper_problem(m, speed=v, **problem_kwargs), irregularity, outputs=outputs)
+        for name in outputs:
+            out[m][name][i] = stats.peak_std(name)
+    return out
+
+
+def mc_convergence(problem: Problem, reference: Statistics, n_values: Sequence[int],
+                   n_total: int = 4000, seed: int = 0, solver: str = "direct",
+                   outputs: Sequence[str] = ("bridge_midspan", "body_bounce", "body_bounce_acc"),
+                   irregularity: Irregularity | None = None) -> dict[str, np.ndarray]:
+    """RMS relative error of the Monte Carlo standard deviation against sample size N.
+
+    ``n_total`` samples are run once; for each N they are split into
+    ``n_total // N`` disjoint groups, and the error ``σ_MCS/σ_ETDM − 1`` is averaged in
+    the RMS sense over the groups and over the instants where the reference standard
+    deviation exceeds 5 % of its peak.
+
+    Returns
+    -------
+    dict output → (len(n_values),) array
+    """
+    n_total = integer_at_least("n_total", n_total, 4)
+    for n in n_values:
+        if integer_at_least("n_values entries", n, 2) > n_total:
+            raise ValueError(f"n_values entries must be <= n_total = {n_total}, got {n}")
+    mc = monte_carlo(problem, irregularity, n_samples=n_total, seed=seed, solver=solver,
+                     outputs=outputs, keep_samples=True, progress=False)
+    errors = {}
+    for name in outputs:
+        ref = reference.std[name]
+        live = ref > 0.05 * ref.max()
+        h = mc.samples[name]
+        err = []
+        for n in n_values:
+            groups = h[: (n_total // n) * n].reshape(n_total // n, n, -1)
+            sd = groups.std(axis=1, ddof=1)[:, live]
+            err.append(np.sqrt(np.mean((sd / ref[live] - 1.0) ** 2)))
+        errors[name] = np.array(err)
+    return errors
+
+
+def table1_rows() -> list[list[str]]:
+    """Table 1 (vehicle) and the other parameters of Section 6, as rows of strings."""
+    rows = [["parameter", "description", "printed", "used (SI)", "note"]]
+    names = list(VEHICLE_PARAMETER_NAMES) + ["k", "L", "EI", "rho_A", "n_elements", "beta",
+                                             "chi", "gamma", "omega_max", "speed", "dt"]
+    for name in names:
+        p = PAPER[name]
+        printed = "—" if p.printed is None else f"{p.printed:g} {p.printed_unit}".strip()
+        note = p.note if len(p.note) < 60 else p.note[:57].rsplit(" ", 1)[0] + " …"
+        rows.append([name, p.description, printed, f"{p.value:g} {p.unit}", note])
+    return rows

@@ -1,0 +1,97 @@
+"""Run the workbook: every notebook with papermill, figures into one folder.
+
+``python -m vbi.workbook`` (what ``make figures`` calls) executes ``notebooks/*.ipynb``
+in order with the paper's parameters, writes the figures to ``--figures`` and the
+executed notebooks to ``--build``, and prints where they are. ``-p NAME VALUE`` overrides
+a parameter in every notebook that has it (values are parsed as Python literals).
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["run_workbook", "notebook_parameters", "main"]
+
+
+def notebook_parameters(path: Path) -> dict[str, object]:
+    """Names and default values of a notebook's ``parameters`` cell."""
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code" and "parameters" in cell.metadata.get("tags", []):
+            tree = ast.parse(cell.source)
+            return {t.id: ast.literal_eval(node.value) for node in tree.body
+                    if isinstance(node, ast.Assign) for t in node.targets if isinstance(t, ast.Name)}
+    return {}
+
+
+def run_workbook(notebooks_dir: Path, figures_dir: Path, build_dir: Path,
+                 overrides: dict[str, object] | None = None, only: list[str] | None = None,
+                 timeout: int = 3600) -> list[tuple[str, float, list[str]]]:
+    """Execute the notebooks; return (notebook, seconds, figures written) per notebook."""
+    import papermill as pm
+
+    notebooks_dir, figures_dir, build_dir = (Path(p).resolve() for p in
+                                             (notebooks_dir, figures_dir, build_dir))
+    paths = sorted(notebooks_dir.glob("[0-9]*.ipynb"))
+    if only:
+        paths = [p for p in paths if any(key in p.name for key in only)]
+        if not paths:
+            raise SystemExit(f"no notebook in {notebooks_dir} matches {only}")
+    figures_dir.mkdir(parents=True, exist_ok=True)
+    build_dir.mkdir(parents=True, exist_ok=True)
+    report = []
+    for i, path in enumerate(paths, 1):
+        defaults = notebook_parameters(path)
+        params = {"output_dir": str(figures_dir)}
+        for key, value in (overrides or {}).items():
+            if key in defaults:
+                params[key] = value
+        print(f"[{i}/{len(paths)}] {path.name}", flush=True)
+        before = {p: p.stat().st_mtime_ns for p in figures_dir.glob("*.png")}
+        start = time.perf_counter()
+        pm.execute_notebook(str(path), str(build_dir / path.name), parameters=params,
+                            cwd=str(notebooks_dir), kernel_name="python3", progress_bar=True,
+                            execution_timeout=timeout, log_output=False)
+        elapsed = time.perf_counter() - start
+        written = sorted(p.name for p in figures_dir.glob("*.png")
+                         if before.get(p) != p.stat().st_mtime_ns)
+        print(f"      {elapsed:6.1f} s, {len(written)} figures: {', '.join(written)}", flush=True)
+        report.append((path.name, elapsed, written))
+    return report
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m vbi.workbook", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--notebooks", default="notebooks", help="folder of the notebooks")
+    parser.add_argument("--figures", default="figures", help="folder the figures are written to")
+    parser.add_argument("--build", default="build/notebooks", help="folder for executed notebooks")
+    parser.add_argument("--only", nargs="*", help="run only notebooks whose name contains these")
+    parser.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
+                        metavar=("NAME", "VALUE"), help="override a notebook parameter")
+    args = parser.parse_args(argv)
+    overrides = {}
+    for name, value in args.parameter:
+        try:
+            overrides[name] = ast.literal_eval(value)
+        except (ValueError, SyntaxError):
+            overrides[name] = value
+    start = time.perf_counter()
+    report = run_workbook(Path(args.notebooks), Path(args.figures), Path(args.build), overrides,
+                          args.only)
+    total = time.perf_counter() - start
+    n_fig = sum(len(w) for _, _, w in report)
+    print(f"\n{n_fig} figures in {Path(args.figures).resolve()}")
+    print(f"executed notebooks in {Path(args.build).resolve()}")
+    print(f"total {total:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
