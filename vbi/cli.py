@@ -1,0 +1,112 @@
+"""Command line: ``vbi params | simulate | etdm | mc | figures``.
+
+Examples::
+
+    vbi params                                  # the paper's parameters, printed and used
+    vbi simulate --model conventional --seed 3  # one crossing over an irregularity sample
+    vbi etdm --model simplified --speed 30      # means and standard deviations by ETDM
+    vbi mc --n-samples 1000 --solver direct     # the same by Monte Carlo
+    vbi etdm --csv stats.csv                    # write the histories to a CSV file
+    vbi figures                                 # run every notebook, figures into figures/
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+DEFAULT_OUTPUTS = ["bridge_midspan", "body_bounce", "body_bounce_acc", "body_pitch"]
+
+
+def _problem_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--model", default="simplified", choices=["simplified", "conventional"])
+    p.add_argument("--speed", type=float, default=20.0, help="m/s (default 20)")
+    p.add_argument("--dt", type=float, default=0.02, help="time step, s (default 0.02)")
+    p.add_argument("--elements", type=int, default=50, help="beam elements (default 50)")
+    p.add_argument("--outputs", nargs="+", default=DEFAULT_OUTPUTS, help="response names")
+    p.add_argument("--csv", help="write the time histories to this CSV file")
+
+
+def _write_csv(path: str, t: np.ndarray, columns: dict[str, np.ndarray]) -> None:
+    header = ["t"] + list(columns)
+    data = np.column_stack([t] + [np.asarray(c).reshape(len(t), -1)[:, 0] if np.ndim(c) == 1
+                                  else c for c in columns.values()])
+    np.savetxt(path, data, delimiter=",", header=",".join(header), comments="")
+    print(f"wrote {path}")
+
+
+def _summary(stats, outputs) -> None:
+    from .plotting import output_label
+
+    print(f"{'output':>18} {'peak |mean|':>14} {'peak std':>12}  unit")
+    for name in outputs:
+        lab = output_label(name)
+        mu = np.abs(stats.mean[name]).max() * lab.scale
+        sd = stats.std[name].max() * lab.scale
+        print(f"{name:>18} {mu:14.5g} {sd:12.5g}  {lab.unit}")
+    print(f"elapsed {stats.elapsed:.3f} s")
+
+
+def main(argv: list[str] | None = None) -> int:
+    import vbi
+
+    parser = argparse.ArgumentParser(prog="vbi", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("params", help="print the paper's parameters (printed and used values)")
+    ps = sub.add_parser("simulate", help="one deterministic crossing")
+    _problem_args(ps)
+    ps.add_argument("--seed", type=int, default=0, help="irregularity sample seed; -1: smooth deck")
+    ps.add_argument("--solver", default="iteration", choices=["iteration", "direct"])
+    pe = sub.add_parser("etdm", help="means and standard deviations by ETDM")
+    _problem_args(pe)
+    pm = sub.add_parser("mc", help="means and standard deviations by Monte Carlo")
+    _problem_args(pm)
+    pm.add_argument("--n-samples", type=int, default=1000)
+    pm.add_argument("--seed", type=int, default=0)
+    pm.add_argument("--solver", default="iteration", choices=["iteration", "direct"])
+    sub.add_parser("figures", help="run every notebook (same as python -m vbi.workbook)",
+                   add_help=False)
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["figures"]:
+        from .workbook import main as workbook_main
+
+        return workbook_main(argv[1:])
+    args = parser.parse_args(argv)
+    if args.command == "params":
+        print(vbi.PAPER.markdown_table())
+        return 0
+    try:
+        problem = vbi.paper_problem(args.model, speed=args.speed, dt=args.dt,
+                                    n_elements=args.elements)
+        if args.command == "simulate":
+            profile = None if args.seed < 0 else vbi.Irregularity().sample(1, seed=args.seed)[0]
+            res = vbi.simulate(problem, profile, solver=args.solver, outputs=args.outputs)
+            print(f"{args.solver}: {res.sweeps} sweep(s)")
+            from .plotting import output_label
+
+            for name in args.outputs:
+                lab = output_label(name)
+                print(f"{name:>18} peak |value| {np.abs(res[name]).max() * lab.scale:12.5g} {lab.unit}")
+            if args.csv:
+                _write_csv(args.csv, res.t, {n: res[n] for n in args.outputs})
+            return 0
+        if args.command == "etdm":
+            stats = vbi.etdm(problem, outputs=args.outputs)
+        else:
+            stats = vbi.monte_carlo(problem, n_samples=args.n_samples, seed=args.seed,
+                                    solver=args.solver, outputs=args.outputs)
+    except ValueError as exc:
+        parser.error(str(exc))
+    _summary(stats, args.outputs)
+    if args.csv:
+        cols = {f"{n}_mean": stats.mean[n] for n in args.outputs}
+        cols |= {f"{n}_std": stats.std[n] for n in args.outputs}
+        _write_csv(args.csv, stats.t, cols)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
