@@ -535,8 +535,9 @@ def draw_unit_impulse(dt=0.02, n_steps=8, p=1, ax=None):
     ax.set_ylim(-0.08, 1.25)
     ax.set_xlim(t[0] - 0.3 * dt, t[-1] + 0.3 * dt)
     ax.set_yticks([0, 0.5, 1])
-    ax.annotate(f"$F_i(t_{{{p}}}) = 1$", xy=(t[p], 1.0), xytext=(t[p] + 0.6 * dt, 1.12),
-                fontsize=FS + 1, va="center",
+    # label on the side of the peak away from the legend (upper right)
+    ax.annotate(f"$F_i(t_{{{p}}}) = 1$", xy=(t[p], 1.0), xytext=(t[p] - 0.6 * dt, 1.12),
+                fontsize=FS + 1, va="center", ha="right",
                 arrowprops=dict(arrowstyle="-", color=DIM, lw=LW_THIN, shrinkA=1, shrinkB=3))
     ax.annotate(r"$\Delta t$", xy=(0.5 * (t[-2] + t[-1]), 0.12), ha="center", va="bottom",
                 fontsize=FS)
