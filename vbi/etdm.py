@@ -96,6 +96,19 @@ def _toeplitz_rows(kernel: np.ndarray) -> np.ndarray:
     return out.reshape(n, n * n_in)
 
 
+def _block_toeplitz(blocks: np.ndarray) -> np.ndarray:
+    """Causal block-Toeplitz matrix: block (j, p) is ``blocks[j − p]`` for j ≥ p, else 0.
+
+    blocks : (n, a, b) → (n·a, n·b), gathered straight into row-major (j, a, p, b) order.
+    """
+    n, na, nb = blocks.shape
+    padded = np.concatenate([blocks, np.zeros((1, na, nb))])  # index n: the zero block
+    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
+    lag = np.where(lag >= 0, lag, n)[:, None, :, None]
+    out = padded[lag, np.arange(na)[None, :, None, None], np.arange(nb)[None, None, None, :]]
+    return out.reshape(n * na, n * nb)
+
+
 class ExplicitMap:
     """The explicit map of the coupled system, ``F = A r + B`` (Eqs. 45–46), and output rows.
 
@@ -112,8 +125,7 @@ class ExplicitMap:
         # Steps 1–3: vehicle impulse responses, A_v,w (Eq. 43)
         self._hv = _impulse_responses(problem.vehicle_integrator, vehicle.L.T, n)
         hw = self._hv[0][:, :, list(vehicle.wheel_dofs)]  # (lag, source b, wheel a)
-        A_vw = _toeplitz_rows(hw.transpose(0, 2, 1).reshape(n, na * na))  # (n, n·na·na)
-        A_vw = A_vw.reshape(n, n, na, na).transpose(0, 2, 1, 3).reshape(self.N, self.N)
+        D = _block_toeplitz(hw.transpose(0, 2, 1))  # A_v,w: (N, N), block (j, p) = hw[j − p]ᵀ
         # Steps 4–6: bridge modal impulse responses, A_b,w (Eq. 44)
         m = problem.n_modes
         # modes are uncoupled: one batch entry loading every mode at once gives all g_m
@@ -121,8 +133,6 @@ class ExplicitMap:
                          _impulse_responses(problem.bridge_integrator, np.ones((1, m)), n))
         phi = problem.contact_modes[1:]  # (n, na, m) at t_1 … t_n
         self._phi = phi
-        D = A_vw
-        del A_vw
         D4 = D.reshape(n, na, n, na)
         g0 = self._gb[0]
         for k in range(n):
@@ -259,8 +269,9 @@ def irregularity_covariance_factor(problem: Problem, irregularity: Irregularity,
     tau = h * lags[:, None, None] - d[None, :, None] + d[None, None, :]  # (2n−1, a, b)
     R = irregularity.correlation(tau)
     j = np.arange(n)
-    C = R[(j[:, None] - j[None, :]) + n - 1]  # (j, p, a, b)
-    C = C.transpose(0, 2, 1, 3).reshape(n * na, n * na)
+    lag = (j[:, None] - j[None, :] + n - 1)[:, None, :, None]
+    C = R[lag, np.arange(na)[None, :, None, None], np.arange(na)[None, None, None, :]]
+    C = C.reshape(n * na, n * na)  # (j, a, p, b) order: no transposed copy
     c, piv, rank, info = dpstrf(C, lower=1, tol=rtol * float(irregularity.variance), overwrite_a=1)
     if info < 0:  # pragma: no cover
         raise RuntimeError(f"dpstrf failed (info={info})")
