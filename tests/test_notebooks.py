@@ -51,9 +51,11 @@ def test_notebook_is_stripped_with_one_literal_parameters_cell(name):
     tree = ast.parse(tagged[0].source)
     names = []
     for node in tree.body:
-        assert isinstance(node, ast.Assign), "parameters cell holds assignments only"
-        ast.literal_eval(node.value)  # literals only: papermill replaces this cell
-        names += [t.id for t in node.targets]
+        # typed assignments of literals only: papermill replaces this cell, and the
+        # annotations become the text of `papermill --help-notebook`
+        assert isinstance(node, ast.AnnAssign), "parameters cell holds `name: type = literal` only"
+        ast.literal_eval(node.value)
+        names.append(node.target.id)
     assert "output_dir" in names
     quick, _ = EXPECTED[name]
     assert set(quick) <= set(names)

@@ -84,18 +84,6 @@ def _impulse_responses(integrator, n_inputs_to_dofs: np.ndarray, n_steps: int):
     return tuple(np.ascontiguousarray(X[:, 1:, :].transpose(1, 0, 2)) for X in (Y, V, A))
 
 
-def _toeplitz_rows(kernel: np.ndarray) -> np.ndarray:
-    """Block-Toeplitz causal map: ``out[j, p, b] = kernel[j − p, b]`` for j ≥ p, else 0.
-
-    kernel : (n, n_in) → (n, n · n_in)
-    """
-    n, n_in = kernel.shape
-    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
-    out = kernel[np.clip(lag, 0, None)]  # (n, n, n_in)
-    out[lag < 0] = 0.0
-    return out.reshape(n, n * n_in)
-
-
 def _block_toeplitz(blocks: np.ndarray) -> np.ndarray:
     """Causal block-Toeplitz matrix: block (j, p) is ``blocks[j − p]`` for j ≥ p, else 0.
 
@@ -209,7 +197,7 @@ class ExplicitMap:
         n, na = self.n_steps, self.n_axles
         if spec.kind == "vehicle":
             kernel = self._hv[spec.order][:, :, spec.index]  # (lag, source b)
-            rows = _toeplitz_rows(kernel)
+            rows = _block_toeplitz(kernel[:, None, :])  # (n, n·n_axles)
         elif spec.kind == "bridge":
             phi_x = self.problem.bridge_modal_values(np.array(spec.x))  # (m,)
             weights = self._gb[spec.order] * phi_x  # (lag, m)

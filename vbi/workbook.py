@@ -24,9 +24,14 @@ def notebook_parameters(path: Path) -> dict[str, object]:
     nb = nbformat.read(path, as_version=4)
     for cell in nb.cells:
         if cell.cell_type == "code" and "parameters" in cell.metadata.get("tags", []):
-            tree = ast.parse(cell.source)
-            return {t.id: ast.literal_eval(node.value) for node in tree.body
-                    if isinstance(node, ast.Assign) for t in node.targets if isinstance(t, ast.Name)}
+            params = {}
+            for node in ast.parse(cell.source).body:
+                if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+                    params[node.target.id] = ast.literal_eval(node.value)
+                elif isinstance(node, ast.Assign):
+                    for target in node.targets:
+                        params[target.id] = ast.literal_eval(node.value)
+            return params
     return {}
 
 

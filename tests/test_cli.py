@@ -1,0 +1,28 @@
+"""The `vbi` command line."""
+
+import numpy as np
+import pytest
+
+from vbi.cli import main
+
+
+def test_params_prints_the_table(capsys):
+    assert main(["params"]) == 0
+    out = capsys.readouterr().out
+    assert "| `k` |" in out and "2005.54" in out and "2.00554e+09" in out
+
+
+def test_etdm_and_simulate_write_csv(tmp_path, capsys):
+    csv = tmp_path / "stats.csv"
+    assert main(["etdm", "--dt", "0.05", "--outputs", "body_bounce_acc", "--csv", str(csv)]) == 0
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert data.shape[1] == 3 and np.all(data[1:, 2] > 0)  # t, mean, std
+    assert main(["simulate", "--dt", "0.05", "--solver", "direct", "--seed", "2"]) == 0
+    assert "bridge_midspan" in capsys.readouterr().out
+
+
+def test_bad_input_is_a_clean_usage_error(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["etdm", "--dt", "-1"])
+    assert exc.value.code == 2
+    assert "dt must be a finite number > 0" in capsys.readouterr().err
