@@ -112,3 +112,18 @@ def test_bad_random_input():
     with pytest.raises(ValueError, match="irregularity must be a vbi.Irregularity"):
         etdm(p, irregularity="white noise")
     assert vbi.etdm_memory_estimate(paper_problem("simplified", dt=0.001)) > 4e9
+
+
+def test_etdm_follows_other_newmark_parameters():
+    """γ > 1/2 (numerical damping) flows through ETDM and both solvers alike."""
+    p0 = paper_problem("conventional", dt=0.04)
+    p = vbi.Problem(p0.vehicle, p0.bridge, p0.speed, p0.contact_stiffness, p0.dt,
+                    gamma=0.6, beta=0.3025)
+    names = ["bridge_midspan", "body_bounce_acc", "contact_force"]
+    stats = etdm(p, outputs=names)
+    sample = Irregularity().sample(1, seed=4)[0]
+    for solver in ("direct", "iteration"):
+        res = simulate(p, sample, solver=solver, outputs=names)
+        for name in names:
+            mapped = stats.explicit_map.response(name, sample)
+            assert np.abs(mapped - res[name]).max() <= 1e-8 * np.abs(res[name]).max(), name

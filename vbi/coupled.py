@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._validation import choice, integer_at_least, positive
+from .newmark import Newmark
 from .outputs import OutputSpec, parse_outputs
 from .problem import Problem
 
@@ -194,8 +195,6 @@ def _direct(problem: Problem, r: np.ndarray, rec: _Recorder, keep_modal: bool):
 def _iteration(problem: Problem, r: np.ndarray, rec: _Recorder, keep_modal: bool,
                tol: float, relaxation: float, max_sweeps: int):
     """Whole-process inter-system iteration (Zhang & Xia 2013)."""
-    from .newmark import Newmark
-
     vehicle, k = problem.vehicle, problem.contact_stiffness
     wheel = list(vehicle.wheel_dofs)
     # the vehicle on its contact springs over a prescribed rail: K + k L Lᵀ, load k L rail

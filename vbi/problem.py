@@ -116,11 +116,6 @@ class Problem:
         """Mode shapes at positions ``x`` (m): ``(*x.shape, n_modes)``."""
         return self.bridge.shape_matrix(x) @ self.modal[2]
 
-    def memory_estimate(self, n_samples: int = 1) -> int:
-        """Rough bytes of the largest arrays of a deterministic run of ``n_samples``."""
-        n, na, m = self.n_steps + 1, self.vehicle.n_axles, self.n_modes
-        return 8 * (n * na * m + n_samples * n * (3 * self.vehicle.n_dof + 4 * na))
-
     def __repr__(self) -> str:
         return (f"Problem(vehicle={self.vehicle.name!r}, bridge={self.bridge!r}, speed={self.speed:g}, "
                 f"contact_stiffness={self.contact_stiffness:g}, dt={self.dt:g}, "

@@ -132,10 +132,9 @@ class VehicleModel:
             raise ValueError(f"unknown vehicle DOF {name!r}; known: {known}") from None
 
     def frequencies(self) -> np.ndarray:
-        """Undamped natural frequencies on rigid supports of the wheel DOFs' springs, Hz.
+        """Undamped natural frequencies of the free vehicle (no contact springs), Hz.
 
-        The vehicle alone (no contact springs) may have rigid-body modes; zero and
-        near-zero eigenvalues are returned as 0.
+        Sorted ascending; a free vehicle has rigid-body modes, returned as (near) 0.
         """
         lam = np.linalg.eigvals(np.linalg.solve(self.M, self.K))
         lam = np.sort(np.abs(lam.real))
