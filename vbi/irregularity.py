@@ -41,6 +41,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validation import integer_at_least, positive
+
 __all__ = ["Irregularity", "IrregularitySamples"]
 
 #: Default number of frequencies of the spectral representation.
@@ -63,31 +65,6 @@ _PARAMETER_UNITS = {
     "gamma": "m^2*m/rad",
     "omega_max": "rad/m",
 }
-
-
-def _positive_finite(name: str, value: object, unit: str) -> float:
-    """Return ``value`` as a float, or raise ValueError unless finite and > 0."""
-    message = f"{name} must be a finite number > 0 ({unit}), got {value!r}"
-    if isinstance(value, bool):
-        raise ValueError(message)
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise ValueError(message) from None
-    if not (math.isfinite(number) and number > 0.0):
-        raise ValueError(message)
-    return number
-
-
-def _integer_at_least(name: str, value: object, minimum: int) -> int:
-    """Return ``value`` as an int, or raise ValueError unless it is an integer >= minimum."""
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, numbers.Integral)
-        or int(value) < minimum
-    ):
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
 
 
 def _readonly(array: NDArray) -> NDArray:
@@ -136,7 +113,7 @@ class Irregularity:
 
     def __post_init__(self) -> None:
         for name, unit in _PARAMETER_UNITS.items():
-            object.__setattr__(self, name, _positive_finite(name, getattr(self, name), unit))
+            object.__setattr__(self, name, positive(name, getattr(self, name), unit))
 
     # ------------------------------------------------------------------ spectrum
     @property
@@ -298,10 +275,10 @@ class Irregularity:
             For invalid ``n_samples``, ``n_frequencies`` or ``period``, or when both
             ``n_frequencies`` and ``period`` are given.
         """
-        n_samples = _integer_at_least("n_samples", n_samples, 1)
+        n_samples = integer_at_least("n_samples", n_samples, 1)
         if period is None:
             k_max = DEFAULT_N_FREQUENCIES if n_frequencies is None else n_frequencies
-            k_max = _integer_at_least("n_frequencies", k_max, MIN_N_FREQUENCIES)
+            k_max = integer_at_least("n_frequencies", k_max, MIN_N_FREQUENCIES)
             d_omega = self.omega_max / k_max
         else:
             if n_frequencies is not None:
@@ -309,7 +286,7 @@ class Irregularity:
                     "give either n_frequencies or period, not both "
                     "(with period, K = floor(omega_max * period / (2 pi)))"
                 )
-            period = _positive_finite("period", period, "m")
+            period = positive("period", period, "m")
             d_omega = 2.0 * math.pi / period
             k_max = int(math.floor(self.omega_max / d_omega * (1.0 + 1e-12)))
             if k_max < MIN_N_FREQUENCIES:
@@ -533,7 +510,7 @@ class IrregularitySamples:
         With ``Irregularity.sample(..., period=N * dx)`` this holds.  Returns None
         otherwise (or when N would exceed 2**24).
         """
-        dx = _positive_finite("dx", dx, "m")
+        dx = positive("dx", dx, "m")
         if self.n_frequencies == 0 or not self.omega[0] > 0.0:
             return None
         ratio = 2.0 * math.pi / (float(self.omega[0]) * dx)
@@ -587,8 +564,8 @@ class IrregularitySamples:
         if not math.isfinite(float(x0)):
             raise ValueError(f"x0 must be a finite number (m), got {x0!r}")
         x0 = float(x0)
-        dx = _positive_finite("dx", dx, "m")
-        n_points = _integer_at_least("n_points", n_points, 1)
+        dx = positive("dx", dx, "m")
+        n_points = integer_at_least("n_points", n_points, 1)
         if method not in ("auto", "fft", "direct"):
             raise ValueError(f"method must be 'auto', 'fft' or 'direct', got {method!r}")
         n_fft = None if method == "direct" else self.fft_length(dx)
