@@ -27,9 +27,9 @@ import json
 import subprocess
 import sys
 
+import _benchutil as bu
 import numpy as np
 
-import _benchutil as bu
 import vbi
 
 MODELS = ("simplified", "conventional")

@@ -28,12 +28,17 @@ from __future__ import annotations
 
 import tracemalloc
 
+import _benchutil as bu
 import numpy as np
 
-import _benchutil as bu
 import vbi
 
 OUTPUTS = ("bridge_midspan", "body_bounce", "body_bounce_acc")
+
+
+def _max_relative_difference(a: np.ndarray, b: np.ndarray) -> float:
+    """max |a − b| / max |b|."""
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
 N_MC = 1000
 DTS = (0.02, 0.01, 0.005)
 ELEMENTS = (50, 100, 200)
@@ -110,7 +115,7 @@ def table_a(rep: bu.Report, quick: bool) -> None:
     agree = [[f"Monte Carlo, {s}"] + [fmt_agreement(mc[s], ref["simplified"], o) for o in OUTPUTS]
              for s in mc]
     agree.append(["Monte Carlo direct vs iteration"] +
-                  [f"{np.max(np.abs(mc['direct'].std[o] - mc['iteration'].std[o])) / np.max(mc['iteration'].std[o]):.1e}"
+                  [f"{_max_relative_difference(mc['direct'].std[o], mc['iteration'].std[o]):.1e}"
                    for o in OUTPUTS])
     rep.table(["comparison"] + [f"`{o}`" for o in OUTPUTS], agree)
 

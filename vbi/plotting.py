@@ -76,7 +76,7 @@ def _axes(ax, figsize=None):
 
 def save_figure(fig_or_ax, path: str | Path, dpi: int = 150) -> Path:
     """Save a figure as PNG without metadata that changes from run to run; return the path."""
-    fig = fig_or_ax.figure if hasattr(fig_or_ax, "figure") and not hasattr(fig_or_ax, "savefig") else fig_or_ax
+    fig = fig_or_ax if hasattr(fig_or_ax, "savefig") else fig_or_ax.figure  # a Figure or an Axes
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, metadata={"Software": None}, bbox_inches="tight", pad_inches=0.05)
