@@ -191,7 +191,7 @@ def plot_timings(measured: Mapping[str, float], paper: Mapping[str, float], ax=N
     y = np.arange(len(values))[::-1]
     ax.barh(y, values, color=colors, height=0.6)
     for yi, v in zip(y, values):
-        ax.text(v * 1.15, yi, f"{v:.3g} s", va="center", fontsize=9)
+        ax.text(v * 1.15, yi, f"{v:.0f} s" if v >= 100 else f"{v:.3g} s", va="center", fontsize=9)
     ax.set_yticks(y, labels)
     ax.set_xscale("log")
     ax.set_xlim(min(values) / 3, max(values) * 12)
