@@ -123,10 +123,12 @@ class ExplicitMap:
         self._phi = phi
         D4 = D.reshape(n, na, n, na)
         g0 = self._gb[0]
+        G = vehicle.axle_loads
+        self.A_bw_G = np.zeros((n, na))  # contact-point response to the axle loads, A_b,w G
         for k in range(n):
             blocks = (phi[k:] * g0[k]) @ phi[: n - k].transpose(0, 2, 1)  # (n−k, a, b)
             D4[np.arange(k, n), :, np.arange(n - k), :] += blocks
-        self.A_bw_G = self._bridge_contact(np.broadcast_to(vehicle.axle_loads, (n, na)))
+            self.A_bw_G[k:] += blocks @ G
         D[np.diag_indices(self.N)] += 1.0 / problem.contact_stiffness
         # Step 7: D block lower triangular → unit lower triangular after block scaling
         self._diag_inv = np.linalg.inv(D4[np.arange(n), :, np.arange(n), :])  # (n, na, na)
@@ -137,16 +139,6 @@ class ExplicitMap:
         self._rows: dict[str, np.ndarray] = {}
 
     # ------------------------------------------------------------------ the map
-    def _bridge_contact(self, load: np.ndarray) -> np.ndarray:
-        """Contact-point deflections ``A_b,w @ load`` for loads (…, n, na) upward."""
-        fm = np.einsum("jam,...ja->...jm", self._phi, load)
-        n = self.n_steps
-        q = np.zeros(fm.shape)
-        g = self._gb[0]
-        for j in range(n):  # causal modal convolution
-            q[..., j, :] = np.einsum("km,...km->...m", g[: j + 1][::-1], fm[..., : j + 1, :])
-        return np.einsum("jam,...jm->...ja", self._phi, q)
-
     def forces_from_rhs(self, rhs: np.ndarray) -> np.ndarray:
         """Solve ``D F = rhs`` for rhs (…, n, na) or (N, q) columns."""
         rhs = np.asarray(rhs, dtype=float)

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 import numpy as np
+from tqdm.auto import tqdm
 
 from ._validation import integer_at_least
 from .coupled import SimulationResult, simulate
@@ -41,8 +42,6 @@ def speed_sweep(speeds: Iterable[float], models: Sequence[str] = ("conventional"
     -------
     dict model → dict output → (n_speeds,) array, SI units.
     """
-    from tqdm.auto import tqdm
-
     speeds = [float(v) for v in speeds]
     out = {m: {name: np.empty(len(speeds)) for name in outputs} for m in models}
     jobs = [(m, i, v) for m in models for i, v in enumerate(speeds)]
