@@ -299,11 +299,23 @@ def test_on_tracks_chirp_z_equals_exact_evaluation(make, dx, n_points):
     exact = s(x0[None, :] + dx * np.arange(n_points)[:, None])
     assert fast.shape == exact.shape == (s.n_samples, n_points, 4)
     # Bluestein's chirp carries phases up to Δω·dx·(K + n)²/2 rad: rounding of those
-    # phases bounds the error (measured 1.4e-11 of the peak in the first case, bound 2e-10)
+    # phases bounds the error (bound 2e-10 of the peak in the first case; measured 3e-14,
+    # and 1.4e-11 with scipy.signal.CZT, whose chirp is a complex power)
     chirp = (s.omega[1] - s.omega[0]) * dx * (s.n_frequencies + n_points) ** 2 / 2
     tol = 64 * np.finfo(float).eps * max(chirp, 1.0) * np.max(np.abs(exact))
     np.testing.assert_allclose(fast, exact, rtol=0, atol=tol)
     np.testing.assert_allclose(s.on_grid(3.7, dx, n_points), exact[..., 0], rtol=0, atol=tol)
+
+
+def test_on_tracks_over_several_chunks_equals_exact_evaluation():
+    """More samples than one 16 MB transform buffer holds: every chunk starts from a zero
+    padding although the FFT may overwrite its input."""
+    s = PAPER.sample(700, seed=3)
+    x0 = np.array([0.0, -2.5, -17.5, -20.0])
+    fast = s.on_tracks(x0, 0.4, 317)
+    rows = [0, 1, 233, 234, 235, 236, 469, 470, 699]
+    exact = np.stack([s[i](x0[None, :] + 0.4 * np.arange(317)[:, None]) for i in rows])
+    np.testing.assert_allclose(fast[rows], exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
 
 
 # --------------------------------------------------------------------------- statistics

@@ -280,6 +280,20 @@ def test_monte_carlo_of_a_nonlinear_problem_equals_reduced_monte_carlo():
         assert rel(rd.mean[name][1:], mc.mean[name][1:]) < 1e-8, name
 
 
+def test_reduced_monte_carlo_does_not_depend_on_how_batches_are_grouped(monkeypatch):
+    """Consecutive batches run as one recursion; one batch per pass gives the same
+    statistics and samples (each sample's Newton iteration is its own)."""
+    p = vbi.paper_problem("simplified", dt=0.05, secondary=vbi.BoucWen())
+    outs = ["bridge_midspan", "contact_force"]
+    kw = dict(n_samples=30, seed=3, outputs=outs, batch_size=7, tol=1e-11, keep_samples=True)
+    together = reduced_monte_carlo(p, **kw)
+    monkeypatch.setattr(ReducedCrossing, "samples_per_pass", lambda self, budget=0: 1)
+    apart = reduced_monte_carlo(p, **kw)
+    for name in outs:
+        assert rel(together.samples[name], apart.samples[name]) < 1e-12, name
+        assert rel(together.std[name][1:], apart.std[name][1:]) < 1e-12, name
+
+
 # ---------------------------------------------------------------------- linearisation
 def test_gaussian_linearization_with_alpha_one_is_linear_marching_etdm():
     outs = ["bridge_midspan", "body_bounce_acc", "contact_force", "beta_c"]

@@ -140,9 +140,12 @@ def flow_n1(bw, z0, d0, d1):
                                         np.inf), 0.0)
     before = neg & (tau <= t0)
     # branch c = cm (before the crossing), from w0 over τ
-    y_m = cm * tau
-    with np.errstate(over="ignore", invalid="ignore"):  # cm < 0: e^(−cm τ) grows (unused then)
-        wb = w0 * np.exp(-y_m) + A * tau * _expm1_ratio_any(y_m)
+    if cm == 0.0:  # β = γ (the default): dw/dτ = A
+        wb = w0 + A * tau
+    else:
+        y_m = cm * tau
+        with np.errstate(over="ignore", invalid="ignore"):  # cm < 0: e^(−cm τ) grows (unused then)
+            wb = w0 * np.exp(-y_m) + A * tau * _expm1_ratio_any(y_m)
     # branch c = cp, from max(w0, 0) over the remaining τ
     ws = np.where(neg, 0.0, w0)
     ta = np.where(neg, np.where(before, 0.0, tau - np.where(np.isfinite(t0), t0, 0.0)), tau)
@@ -163,6 +166,16 @@ def _expm1_ratio_any(y):
 
 def _bouc_wen_law(groups):
     """The elements' flow: (z0, Δ0, Δ1) → (h1, ∂h1/∂Δ1, z1), grouped by identical elements."""
+    if len(groups) == 1 and groups[0][0].n == 1.0:
+        # the usual case: every element alike (one group holds them all, in order), n = 1
+        bw = groups[0][0]
+        scale = (1.0 - bw.alpha) * bw.stiffness
+
+        def law_alike(z0, d0, d1):
+            z1, dz = flow_n1(bw, z0, d0, d1)
+            return scale * z1, scale * dz, z1
+
+        return law_alike
 
     def law(z0, d0, d1):
         h = np.empty_like(d1)

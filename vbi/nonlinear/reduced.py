@@ -220,6 +220,14 @@ class ReducedCrossing:
         out.newton_iterations = iters
         return out
 
+    def samples_per_pass(self, budget: float = 2.0**28) -> int:
+        """Samples one :meth:`simulate` call holds in ``budget`` bytes (default 256 MiB):
+        per sample the contact values, forces, pseudo-forces, histories and the Newton
+        temporaries, about 8·(n + 1)·(4·n_axles + 3·m + 2·E + 2·outputs) bytes."""
+        per_sample = 8 * (self.n_steps + 1) * (4 * self.n_axles + 3 * self.m + 2 * self.n_elements
+                                               + 2 * len(self.specs) * self.n_axles)
+        return max(1, int(budget // per_sample))
+
     def _vehicle_rows_h(self, spec):
         """(n, n·E): vehicle output per unit load a_e (the load is −a_e h_e)."""
         if spec.name not in self._vehicle_h_rows:
@@ -258,12 +266,25 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
     names = [s.name for s in reduced.specs]
     sizes = [min(batch_size, n_samples - i) for i in range(0, n_samples, batch_size)]
     seeds, _ = batch_seeds(seed, len(sizes))
-    batches, max_iters = [], 0
-    for b, (size, seq) in enumerate(zip(sizes, seeds)):
-        r, n_frequencies = batch_irregularity(problem, irregularity, seq, size)
-        res = reduced.simulate(r, tol, max_iterations)
+    # The recursion's cost per step is mostly fixed (a few dozen array operations on
+    # (S, m) arrays), so consecutive batches run as one pass of up to `pass_size`
+    # samples; the batches (their seeds, samples and sums) stay those of monte_carlo.
+    pass_size = max(batch_size, reduced.samples_per_pass())
+    batches, max_iters, b = [], 0, 0
+    while b < len(sizes):
+        group = [b]
+        while group[-1] + 1 < len(sizes) and sum(sizes[i] for i in group) + sizes[group[-1] + 1] <= pass_size:
+            group.append(group[-1] + 1)
+        drawn = [batch_irregularity(problem, irregularity, seeds[i], sizes[i]) for i in group]
+        res = reduced.simulate(np.concatenate([r for r, _ in drawn]), tol, max_iterations)
         max_iters = max(max_iters, int(res.newton_iterations.max()))
-        batches.append(batch_sums(b, res, names, keep_samples, n_frequencies=n_frequencies))
+        start_row = 0
+        for i, (_, n_frequencies) in zip(group, drawn):
+            rows = slice(start_row, start_row + sizes[i])
+            start_row += sizes[i]
+            part = {name: res[name][rows] for name in names}
+            batches.append(batch_sums(i, part, names, keep_samples, n_frequencies=n_frequencies))
+        b = group[-1] + 1
     mean, std = combine_batches(batches)
     return Statistics(
         t=problem.t, mean=mean, std=std, method="reduced_monte_carlo", n_samples=n_samples,

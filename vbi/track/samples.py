@@ -271,10 +271,12 @@ class IrregularitySamples:
                 \\sum_k C_{a,k}\\, w^{k m}\\Big], \\quad
             C_{a,k} = a_k e^{i(\\omega_k x_a + \\varphi_k)}, \\; w = e^{i\\Delta\\omega\\,dx},
 
-        a chirp-z transform in m (Bluestein: three FFTs of length ≥ K + n_points,
-        :class:`scipy.signal.CZT`), exact to rounding for any Δω·dx — O((K + n) log(K + n))
-        per sample and track instead of O(K·n) for :meth:`__call__`. Other frequency sets
-        fall back to :meth:`__call__`.
+        a chirp-z transform in m: with :math:`km = (k^2 + m^2 - (m - k)^2)/2` it is the
+        convolution :math:`w^{m^2/2}\\sum_k (C_{a,k} w^{k^2/2})\\,w^{-(m-k)^2/2}` (Bluestein
+        1970), two FFTs of length L >= K + n_points − 1 per sample and track (the kernel's
+        FFT is made once), exact to rounding for any Δω·dx — O(L log L) per sample and track
+        instead of O(K·n) for :meth:`__call__`. Other frequency sets fall back to
+        :meth:`__call__`.
 
         Parameters
         ----------
@@ -290,7 +292,7 @@ class IrregularitySamples:
         ndarray, shape (S, n_points, n_tracks), or (n_points, n_tracks) for ``samples[i]``
             Irregularity (m).
         """
-        from scipy.signal import CZT
+        from scipy import fft as sfft
 
         x0 = np.atleast_1d(np.asarray(x0, dtype=np.float64))
         if x0.ndim != 1 or not np.all(np.isfinite(x0)):
@@ -302,21 +304,34 @@ class IrregularitySamples:
             x = x0[None, :] + dx * np.arange(n_points, dtype=np.float64)[:, None]
             return self(x)
         n_s, n_k = self.n_samples, self.n_frequencies
-        w = np.exp(1j * step * dx)
+        theta = step * dx  # w = e^{iθ}
+        k = np.arange(n_k, dtype=np.float64)
         m = np.arange(n_points, dtype=np.float64)
-        carrier = np.exp(1j * float(self.omega[0]) * dx * m)  # e^{i ω_0 m dx}
-        track_phase = np.exp(1j * np.multiply.outer(x0, self.omega))  # (n_tracks, K)
-        transform = CZT(n_k, m=n_points, w=w, a=1.0)  # set up once: the chirp and its FFT
+        L = sfft.next_fast_len(n_k + n_points - 1)
+        # a_k = C_k w^{k²/2}: the sample-independent part a_k e^{iω_k x_a} w^{k²/2}, (tracks, K)
+        track_chirp = self.amplitude * np.exp(1j * (np.multiply.outer(x0, self.omega) + 0.5 * theta * k**2))
+        # kernel b_l = w^{−l²/2}, l = −(K − 1) … n − 1, stored at l mod L; its FFT once
+        lag = np.zeros(L)
+        lag[:n_points] = np.arange(n_points)
+        lag[L - n_k + 1:] = np.arange(-(n_k - 1), 0)
+        kernel = np.exp(-0.5j * theta * lag**2)
+        kernel[n_points:L - n_k + 1] = 0.0
+        kernel_hat = sfft.fft(kernel)
+        # w^{m²/2} and the carrier e^{iω_0 m dx}
+        post = np.exp(1j * (0.5 * theta * m**2 + float(self.omega[0]) * dx * m))
         out = np.empty((n_s, n_points, x0.size), dtype=np.float64)
-        per_sample = 16 * x0.size * (n_k + n_points) * 4  # the transform's complex buffers
+        per_sample = 16 * x0.size * L * 2  # the padded buffer and its transform
         s_chunk = max(1, _CHUNK_BYTES * 8 // per_sample)
+        buffer = np.empty((min(s_chunk, n_s), x0.size, L), dtype=np.complex128)
         for s0 in range(0, n_s, s_chunk):
             s1 = min(n_s, s0 + s_chunk)
-            c = self.amplitude * np.exp(1j * self.phase[s0:s1])  # (s, K)
-            coef = c[:, None, :] * track_phase[None]  # (s, tracks, K)
-            # czt evaluates Σ_k coef_k z_m^{-k} at z_m = w^{-m}: Σ_k coef_k w^{k m}
-            values = transform(coef, axis=-1)  # (s, tracks, n_points)
-            out[s0:s1] = np.real(values * carrier).transpose(0, 2, 1)
+            buf = buffer[: s1 - s0]
+            buf[..., n_k:] = 0.0  # the padding (the transform below may overwrite its input)
+            np.multiply(np.exp(1j * self.phase[s0:s1])[:, None, :], track_chirp[None], out=buf[..., :n_k])
+            spectrum = sfft.fft(buf, axis=-1, overwrite_x=True)
+            spectrum *= kernel_hat
+            values = sfft.ifft(spectrum, axis=-1, overwrite_x=True)[..., :n_points]
+            out[s0:s1] = np.real(values * post).transpose(0, 2, 1)
         return self._finish(out)
 
     def on_grid(self, x0: float, dx: float, n_points: int) -> NDArray[np.float64]:
