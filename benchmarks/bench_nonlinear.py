@@ -159,22 +159,38 @@ def crossings(rep, quick: bool) -> None:
                      f"{_max_rel(red.mean, bf.mean):.1e}", f"{_max_rel(red.std, bf.std):.1e}"])
         rows.append([f"dimension-reduced (batches of {batch}; map {bu.fmt_s(red.info['build_time'])} of it)",
                      bu.fmt_s(t_red), "1", "—", "—"])
-    # the solvers alone, on the same irregularity values at the contact points
-    r = vbi.Irregularity().sample(N, seed=0)(p.axle_positions)
+    r_sampling = vbi.stochastic.montecarlo.batch_seeds(0, 1)[0][0]
     t0 = time.perf_counter()
-    a = vbi.simulate(p, r, outputs=OUTPUTS)
-    t_bf = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    b = vbi.nonlinear.ReducedCrossing(p, OUTPUTS).simulate(r)
-    t_rc = time.perf_counter() - t0
-    sample_diff = max(float(np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))) for k in OUTPUTS)
-    rows.append(["solver only: brute-force Newton crossing of the batch", bu.fmt_s(t_bf),
-                 f"{t_bf / t_rc:.2f}", f"sample by sample: {sample_diff:.1e}", ""])
-    rows.append(["solver only: reduced map + recursion", bu.fmt_s(t_rc), "1", "", ""])
+    vbi.stochastic.montecarlo.batch_irregularity(p, vbi.Irregularity(), r_sampling, N)
+    t_sampling = time.perf_counter() - t0
     rep.table(["method", "time", "time / reduced", "max rel. diff. of means", "max rel. diff. of stds"], rows)
     rep.line(f"Pseudo-forces per step in the reduced recursion: {red.info['pseudo_forces_per_step']}; "
              f"Newton tolerance {red.info['newton_tol']:g}, at most {red.info['max_newton_iterations']} "
-             f"updates per step. Both include sampling the irregularity (identical samples).")
+             f"updates per step. Both include sampling the irregularity (identical samples): "
+             f"{bu.fmt_s(t_sampling)} of each run for N = {N}.")
+
+    # the solvers alone, on the same irregularity values at the contact points, for
+    # larger bridges (more modes: the brute force's cost per step grows, the reduced
+    # recursion's does not) and more samples
+    rep.heading("The solvers alone: brute-force Newton crossing against the reduced map + recursion")
+    rows = []
+    cases = [(50, N), (100, N), (200, N)] + ([] if quick else [(50, 4 * N)])
+    for n_el, n_s in cases:
+        pb = vbi.paper_problem("conventional", secondary=vbi.BoucWen(), n_elements=n_el)
+        r = vbi.Irregularity().sample(n_s, seed=0)(pb.axle_positions)
+        t0 = time.perf_counter()
+        a = vbi.simulate(pb, r, outputs=OUTPUTS)
+        t_bf = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        rc = vbi.nonlinear.ReducedCrossing(pb, OUTPUTS)
+        t_map = time.perf_counter() - t0
+        b = rc.simulate(r)
+        t_rc = time.perf_counter() - t0
+        diff = max(float(np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))) for k in OUTPUTS)
+        rows.append([n_el, pb.n_modes, n_s, bu.fmt_s(t_bf), bu.fmt_s(t_rc), bu.fmt_s(t_map),
+                     f"{t_bf / t_rc:.1f}", f"{diff:.1e}"])
+    rep.table(["elements", "modes", "samples", "brute force", "reduced (total)", "of it: map",
+               "speed-up", "max rel. diff., sample by sample"], rows)
 
     # ---------------------------------------------------------------- Table D
     rep.heading(f"Gaussian equivalent linearisation against Monte Carlo (N = {N})")

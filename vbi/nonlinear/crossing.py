@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -107,6 +108,18 @@ class CrossingState:
     @property
     def bri(self):
         return self.q, self.qd, self.qdd
+
+
+class Predicted(NamedTuple):
+    """:meth:`CrossingModel.predict`: vehicle and bridge predictors ŷ (S, n_dof), q̂ (S, n_modes),
+    element deflections D̂ (S, E) and contact deflections d̂ (S, n_axles) for zero local
+    forces, and the axle loads G (n_axles,) of the step (zero without gravity)."""
+
+    y_pred: np.ndarray
+    q_pred: np.ndarray
+    D_hat: np.ndarray
+    d_hat: np.ndarray
+    G: np.ndarray
 
 
 def _expm1_ratio(y):
@@ -262,39 +275,57 @@ class CrossingModel:
                              z((S, na)), z((S, E)), z((S, E)), z((S, E)))
 
     def step(self, j: int, st: CrossingState, r_j, law: Callable | None = None, gravity: bool = True,
-             tol: float = 1e-10, max_iterations: int = 50, exact_linear: bool = False):
+             tol: float = 1e-10, max_iterations: int = 50, exact_linear: bool = False,
+             uniform: bool = False):
         """Advance the batch from t_{j−1} to t_j; returns (new state, Newton updates, residual).
 
         ``law`` (z0, Δ0, Δ1) → (h1, ∂h1/∂Δ1, z1) replaces the Bouc–Wen flow (the
         equivalent linearisation passes a linear one); ``exact_linear``: (NC2) is linear
-        (linear law and linear contact), one update solves it and no residual is checked.
+        (linear law and linear contact), one update solves it and no residual is checked;
+        ``uniform``: besides, the law's derivative is the same for every sample, so one
+        (m × m) Jacobian serves the whole batch. :meth:`predict`, :meth:`solve` and
+        :meth:`advance` are the three parts.
         """
-        law = self.law if law is None else law
-        E, na = self.n_elements, self.n_axles
-        G = self.G if gravity else np.zeros(na)
+        pre = self.predict(j, st, r_j, gravity)
+        x, z, iterations, worst = self.solve(j, st, pre, law, tol, max_iterations, exact_linear, uniform)
+        return self.advance(j, st, pre, x, z), iterations, worst
+
+    def predict(self, j: int, st: CrossingState, r_j, gravity: bool = True) -> Predicted:
+        """The predictors of (NC1) at t_j for zero local forces: ŷ, q̂ and the element
+        deflections D̂ and contact deflections d̂ they give."""
+        G = self.G if gravity else np.zeros(self.n_axles)
         y_pred = self.veh.predict(st.y, st.v, st.a, st.fv_prev)
         q_pred = self.bri.predict(st.q, st.qd, st.qdd, st.fb_prev)
-        phi_j = self.phi[j]
         D_hat = y_pred @ self.Bd.T
-        d_hat = q_pred @ phi_j.T - (self.gravity_u[j] if gravity else 0.0) + r_j - y_pred[:, self.wheel]
+        d_hat = (q_pred @ self.phi[j].T - (self.gravity_u[j] if gravity else 0.0) + r_j
+                 - y_pred[:, self.wheel])
+        return Predicted(y_pred, q_pred, D_hat, d_hat, G)
+
+    def deflection(self, pre: Predicted, x) -> np.ndarray:
+        """Element deflections Δ_j (S, E) of (NC1) for the local forces x = (h, F)."""
+        E = self.n_elements
+        return pre.D_hat + x[:, E:] @ self.GvF.T - x[:, :E] @ self.Gvh.T
+
+    def solve(self, j: int, st: CrossingState, pre: Predicted, law: Callable | None = None,
+              tol: float = 1e-10, max_iterations: int = 50, exact_linear: bool = False,
+              uniform: bool = False):
+        """Solve (NC2) at t_j: returns (x = (h, F) (S, E + n_axles), z (S, E), updates, residual)."""
+        law = self.law if law is None else law
+        E = self.n_elements
+        G, D_hat, d_hat = pre.G, pre.D_hat, pre.d_hat
         Dtot = self.Dtot[j]
-        # start: h of the last step; F of the linear contact spring for that h (the exact
-        # solution while every wheel is in contact; otherwise on the right side of the kink)
-        F0 = self.contact.k * (d_hat + st.h @ self.Wvh.T)
-        F0 = F0 @ self.contact_inv_T[j]
-        if self.contact.mode != "linear":
-            F0 = np.maximum(F0, -G)
-        x = np.concatenate([st.h, F0], axis=1)
-        S, m = x.shape
+        m = E + self.n_axles
         eye = np.eye(m)
 
-        def evaluate(x, sel):
+        def evaluate(x, sel, jacobian=True):
             h, F = x[:, :E], x[:, E:]
             D = D_hat[sel] + F @ self.GvF.T - h @ self.Gvh.T
             d = d_hat[sel] - F @ Dtot.T + h @ self.Wvh.T
             hl, dh, z = law(st.z[sel], st.D[sel], D)
             Fl, dF = self.contact.force(d)
             R = np.concatenate([h - hl, F - Fl], axis=1)
+            if not jacobian:
+                return R, None, z
             J = np.broadcast_to(eye, (x.shape[0], m, m)).copy()
             J[:, :E, :E] += dh[:, :, None] * self.Gvh[None]
             J[:, :E, E:] -= dh[:, :, None] * self.GvF[None]
@@ -304,19 +335,34 @@ class CrossingModel:
 
         everything = slice(None)
         if exact_linear:  # one update from x = 0 (fewer cancellations than from x_{j−1})
-            R, J, z = evaluate(np.zeros_like(x), everything)
-            x = np.linalg.solve(J, -R[..., None])[..., 0]
-            z = evaluate(x, everything)[2]
-            iterations, worst = 1, 0.0
-        else:
-            x, z, iterations, worst = newton(evaluate, x, self.scale, tol, max_iterations,
-                                             lambda active, err, it: self._fail(j, active, err, tol,
-                                                                                max_iterations, it))
+            zero = np.zeros((D_hat.shape[0], m))
+            if uniform:
+                R = evaluate(zero, everything, jacobian=False)[0]
+                J = evaluate(zero[:1], slice(0, 1))[1][0]
+                x = np.linalg.solve(J, -R.T).T
+            else:
+                R, J, _ = evaluate(zero, everything)
+                x = np.linalg.solve(J, -R[..., None])[..., 0]
+            z = evaluate(x, everything, jacobian=False)[2]
+            return x, z, 1, 0.0
+        # start: h of the last step; F of the linear contact spring for that h (the exact
+        # solution while every wheel is in contact; otherwise on the right side of the kink)
+        F0 = self.contact.k * (d_hat + st.h @ self.Wvh.T)
+        F0 = F0 @ self.contact_inv_T[j]
+        if self.contact.mode != "linear":
+            F0 = np.maximum(F0, -G)
+        x = np.concatenate([st.h, F0], axis=1)
+        return newton(evaluate, x, self.scale, tol, max_iterations,
+                      lambda active, err, it: self._fail(j, active, err, tol, max_iterations, it))
+
+    def advance(self, j: int, st: CrossingState, pre: Predicted, x, z) -> CrossingState:
+        """The state at t_j from the predictors and the solved local forces x = (h, F)."""
+        E = self.n_elements
         h, F = x[:, :E], x[:, E:]
-        D = D_hat + F @ self.GvF.T - h @ self.Gvh.T
-        y_new = y_pred + F @ self.gain_F - h @ self.gain_h
-        fb = (-G - F) @ phi_j
-        q_new = q_pred + fb * self.bri.Khat_inv
+        D = self.deflection(pre, x)
+        y_new = pre.y_pred + F @ self.gain_F - h @ self.gain_h
+        fb = (-pre.G - F) @ self.phi[j]
+        q_new = pre.q_pred + fb * self.bri.Khat_inv
         v, a = self.veh.finish(y_new, st.y, st.v, st.a)
         qd, qdd = self.bri.finish(q_new, st.q, st.qd, st.qdd)
         fv_prev = fb_prev = None
@@ -324,8 +370,7 @@ class CrossingModel:
             fv_prev = -h @ self.Ah.T
             fv_prev[:, self.wheel] += F
             fb_prev = fb
-        new = CrossingState(y_new, v, a, q_new, qd, qdd, F, h, z, D, fv_prev, fb_prev)
-        return new, iterations, worst
+        return CrossingState(y_new, v, a, q_new, qd, qdd, F, h, z, D, fv_prev, fb_prev)
 
     def _fail(self, j, active, err, tol, max_iterations, iterations):
         _fail(j, j * self.problem.dt, active, err, tol, max_iterations, iterations)
@@ -346,9 +391,23 @@ def _fail(j, t, active, err, tol, max_iterations, iterations):
         f"first {active[:5].tolist()}; try a smaller dt, a larger max_iterations or tol")
 
 
+def _row_max_scaled(X, scale):
+    """max_i |X_i|/scale_i per row of X (s, m), 0 for m = 0; NaN propagates.
+
+    Column by column: for the few columns of a Newton unknown this is several times
+    faster than a reduction along the short last axis."""
+    if X.shape[1] == 0:
+        return np.zeros(X.shape[0])
+    e = np.abs(X) / scale
+    out = e[:, 0].copy()
+    for i in range(1, e.shape[1]):
+        np.maximum(out, e[:, i], out=out)
+    return out
+
+
 def _scaled_error(R, scale):
     with np.errstate(invalid="ignore"):
-        e = np.max(np.abs(R) / scale, axis=1, initial=0.0)
+        e = _row_max_scaled(R, scale)
     return np.where(np.isfinite(e), e, np.inf)
 
 
@@ -388,7 +447,7 @@ def newton(evaluate, x, scale, tol, max_iterations, fail, full_steps: int = 8):
         iterations += 1
         whole = active.size == x.shape[0]
         dx = _solve_small(J if whole else J[active], -(R if whole else R[active]))
-        small = np.max(np.abs(dx) / scale, axis=1, initial=0.0) <= tol  # (active,)
+        small = _row_max_scaled(dx, scale) <= tol  # (active,)
         full_taken = np.zeros(x.shape[0], dtype=bool)
         pending, lam = active, np.ones(active.size)
         for halving in range(31):

@@ -117,12 +117,12 @@ def etdm_linearized(problem: Problem, source, specs, mean_excitation=None, metho
     zero = np.zeros((1, na))
     everything = slice(None)
 
-    def covariance(st):
-        v = st.v @ model.Bd.T  # Δ̇ (q, E)
+    def covariance(v, z):
+        """Covariances of (Δ̇_e, z_e) from the columns' v = Δ̇ (q, E) and z (q, E): (E, 2, 2)."""
         P = np.empty((E, 2, 2))
         P[:, 0, 0] = np.einsum("ce,ce->e", v, v)
-        P[:, 1, 1] = np.einsum("ce,ce->e", st.z, st.z)
-        P[:, 0, 1] = P[:, 1, 0] = np.einsum("ce,ce->e", v, st.z)
+        P[:, 1, 1] = np.einsum("ce,ce->e", z, z)
+        P[:, 0, 1] = P[:, 1, 0] = np.einsum("ce,ce->e", v, z)
         return P
 
     def coefficients(P):
@@ -131,16 +131,25 @@ def etdm_linearized(problem: Problem, source, specs, mean_excitation=None, metho
             ce[e], ke[e] = _linearize(bw, P[e], method)
         return ce, ke
 
+    A_el = np.array([bw.A for bw in els])
     for j in range(1, n1):
         r_cols = source.columns(j, everything)
         if j >= 3:  # start from the coefficients extrapolated linearly from the last two steps
             c, k = 2.0 * c_hist[j - 1] - c_hist[j - 2], 2.0 * k_hist[j - 1] - k_hist[j - 2]
+        # The predictors do not depend on the coefficients: made once per step. Each
+        # fixed-point iteration solves only the local forces (one (m × m) Jacobian for all
+        # columns: the law is linear and the same for every column) and the deflection
+        # rates Δ̇ = Bᵀẏ, by the integrator's velocity update projected on B (it is linear
+        # with scalar coefficients); the whole state is advanced once, when converged.
+        pre = model.predict(j, cols, r_cols, gravity=False)
+        v_old, a_old = cols.v @ model.Bd.T, cols.a @ model.Bd.T
         for it in range(1, max_iterations + 1):
-            new, _, _ = model.step(j, cols, r_cols, law=_linear_law(c, k, dt, stiffness),
-                                   gravity=False, exact_linear=True)
-            P = covariance(new)
+            law = _linear_law(c, k, dt, stiffness)
+            x, z, _, _ = model.solve(j, cols, pre, law, exact_linear=True, uniform=True)
+            rate = model.veh.finish(model.deflection(pre, x), cols.D, v_old, a_old)[0]
+            P = covariance(rate, z)
             c_new, k_new = coefficients(0.5 * (P_prev + P))
-            change = max(np.max(np.abs(c_new - c) / np.array([bw.A for bw in els]), initial=0.0),
+            change = max(np.max(np.abs(c_new - c) / A_el, initial=0.0),
                          np.max(np.abs(k_new - k), initial=0.0) * dt)
             c, k = c_new, k_new
             if change <= tol:
@@ -149,11 +158,12 @@ def etdm_linearized(problem: Problem, source, specs, mean_excitation=None, metho
             raise LinearizationError(
                 f"equivalent linearisation did not converge at step {j} (t = {j * dt:.6g} s): "
                 f"coefficient change {change:.3g} > tol {tol:g} after {max_iterations} iterations")
-        cols, P_prev, iters[j] = new, P, it
+        # the state of the last iteration's coefficients (those whose P gave c, k)
+        cols, P_prev, iters[j] = model.advance(j, cols, pre, x, z), P, it
         c_hist[j], k_hist[j] = c, k
         r_mean = zero if mean_excitation is None else mean_excitation(j)[None, :]
         mrun, _, _ = model.step(j, mrun, r_mean, law=_linear_law(c, k, dt, stiffness), gravity=True,
-                                exact_linear=True)
+                                exact_linear=True, uniform=True)
         for name, value in taps(mrun.veh, mrun.bri, mrun.F).items():
             mean[name][j] = value[0]
         for name, value in taps(cols.veh, cols.bri, cols.F).items():

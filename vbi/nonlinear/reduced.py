@@ -245,7 +245,10 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
     The same samples as :func:`vbi.monte_carlo` for the same ``seed``, ``n_samples`` and
     ``batch_size`` (batch b from ``SeedSequence(seed).spawn(n_batches)[b]``), the same
     statistics (ddof = 1, batches combined in order); the crossing of every sample equals
-    the brute-force Newton crossing to the Newton tolerance. ``tol``, ``max_iterations``:
+    the brute-force Newton crossing to the Newton tolerance. The recursion's cost per
+    step is mostly a fixed number of small array operations, so consecutive batches run
+    as one pass of up to :meth:`ReducedCrossing.samples_per_pass` samples (256 MiB); each
+    sample's Newton iteration is its own, so the grouping does not change the results. ``tol``, ``max_iterations``:
     Newton's (see :func:`vbi.nonlinear.simulate_nonlinear`).
 
     Returns
