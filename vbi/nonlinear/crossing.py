@@ -138,6 +138,8 @@ def flow_n1(bw, z0, d0, d1):
     """
     dy, A = bw.yield_displacement, bw.A
     cp, cm = bw.beta + bw.gamma, bw.beta - bw.gamma
+    if cm == 0.0:
+        return _flow_n1_symmetric(A, cp, bw.gamma, dy, z0, d0, d1)
     step = (d1 - d0) / dy
     s = np.where(step >= 0, 1.0, -1.0)
     tau = np.abs(step)
@@ -167,6 +169,22 @@ def flow_n1(bw, z0, d0, d1):
     slope = np.where(before, A - cm * w1, A - cp * w1)
     # zero step: the mean of the loading and unloading slopes, (g(u0) + g(−u0))/2 = A − γ|u0|
     slope = np.where(tau == 0.0, A - bw.gamma * np.abs(z0 / dy), slope)
+    return s * w1 * dy, slope
+
+
+def _flow_n1_symmetric(A, cp, gamma, dy, z0, d0, d1):
+    """:func:`flow_n1` for β = γ (the default element): dw/dτ = A while w < 0, so w
+    reaches 0 at τ_0 = −w0/A, then w = A/c + (max(w0, 0) − A/c)·e^(−c (τ − τ_0)), c = β + γ."""
+    step = (d1 - d0) / dy
+    s = np.copysign(1.0, step)  # d1 − d0 is never −0.0: a zero step counts as loading
+    tau = np.abs(step)
+    w0 = s * z0 / dy
+    t0 = np.maximum(-w0, 0.0) / A  # travel to w = 0 (0 when w0 >= 0)
+    before = tau < t0
+    y = cp * np.maximum(tau - t0, 0.0)
+    w1 = np.where(before, w0 + A * tau, np.maximum(w0, 0.0) * np.exp(-y) - (A / cp) * np.expm1(-y))
+    slope = np.where(before, A, A - cp * w1)
+    slope = np.where(tau == 0.0, A - gamma * np.abs(z0 / dy), slope)
     return s * w1 * dy, slope
 
 

@@ -24,12 +24,12 @@ small problems.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from .._cores import usable_cores
 from ..solvers.coupled import OutputTaps, march
 from ..solvers.outputs import OutputSpec
 from ..solvers.problem import Problem
@@ -86,10 +86,7 @@ class QuadratureColumns(CovarianceColumns):
 
 def default_workers() -> int:
     """Threads that march column chunks at once: the cores this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, os.cpu_count() or 1)
+    return usable_cores()
 
 
 def history_arrays(taps: OutputTaps, problem: Problem, extra: tuple = ()) -> dict[str, np.ndarray]:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._cores import usable_cores
 from .._validation import integer_at_least, positive
 
 __all__ = ["IrregularitySamples"]
@@ -322,16 +323,32 @@ class IrregularitySamples:
         out = np.empty((n_s, n_points, x0.size), dtype=np.float64)
         per_sample = 16 * x0.size * L * 2  # the padded buffer and its transform
         s_chunk = max(1, _CHUNK_BYTES * 8 // per_sample)
-        buffer = np.empty((min(s_chunk, n_s), x0.size, L), dtype=np.complex128)
-        for s0 in range(0, n_s, s_chunk):
-            s1 = min(n_s, s0 + s_chunk)
-            buf = buffer[: s1 - s0]
-            buf[..., n_k:] = 0.0  # the padding (the transform below may overwrite its input)
-            np.multiply(np.exp(1j * self.phase[s0:s1])[:, None, :], track_chirp[None], out=buf[..., :n_k])
-            spectrum = sfft.fft(buf, axis=-1, overwrite_x=True)
-            spectrum *= kernel_hat
-            values = sfft.ifft(spectrum, axis=-1, overwrite_x=True)[..., :n_points]
-            out[s0:s1] = np.real(values * post).transpose(0, 2, 1)
+
+        def run(s_begin: int, s_end: int) -> None:
+            """Samples s_begin … s_end − 1, chunk by chunk, in a buffer of this call's own."""
+            buffer = np.empty((min(s_chunk, s_end - s_begin), x0.size, L), dtype=np.complex128)
+            for s0 in range(s_begin, s_end, s_chunk):
+                s1 = min(s_end, s0 + s_chunk)
+                buf = buffer[: s1 - s0]
+                buf[..., n_k:] = 0.0  # the padding (the transform below may overwrite its input)
+                np.multiply(np.exp(1j * self.phase[s0:s1])[:, None, :], track_chirp[None], out=buf[..., :n_k])
+                spectrum = sfft.fft(buf, axis=-1, overwrite_x=True)
+                spectrum *= kernel_hat
+                values = sfft.ifft(spectrum, axis=-1, overwrite_x=True)[..., :n_points]
+                out[s0:s1] = np.real(values * post).transpose(0, 2, 1)
+
+        # every sample is computed alone, so splitting the samples over threads (NumPy and
+        # the FFT release the GIL on these large arrays) gives the same bits for any count
+        parts = min(usable_cores(), -(-n_s // s_chunk))
+        if parts > 1:
+            from concurrent.futures import ThreadPoolExecutor
+
+            bounds = [round(i * n_s / parts) for i in range(parts + 1)]
+            with ThreadPoolExecutor(max_workers=parts) as pool:
+                for f in [pool.submit(run, a, b) for a, b in zip(bounds[:-1], bounds[1:])]:
+                    f.result()
+        else:
+            run(0, n_s)
         return self._finish(out)
 
     def on_grid(self, x0: float, dx: float, n_points: int) -> NDArray[np.float64]:
