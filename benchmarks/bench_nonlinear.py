@@ -174,23 +174,32 @@ def crossings(rep, quick: bool) -> None:
     # recursion's does not) and more samples
     rep.heading("The solvers alone: brute-force Newton crossing against the reduced map + recursion")
     rows = []
-    cases = [(50, N), (100, N), (200, N)] + ([] if quick else [(50, 4 * N)])
-    for n_el, n_s in cases:
-        pb = vbi.paper_problem("conventional", secondary=vbi.BoucWen(), n_elements=n_el)
+    cases = [(f"paper example, {n_el} elements", vbi.paper_problem("conventional", secondary=vbi.BoucWen(),
+                                                                   n_elements=n_el), n_s, OUTPUTS)
+             for n_el, n_s in [(50, N), (100, N), (200, N)] + ([] if quick else [(50, 4 * N)])]
+    car = vbi.vehicle_model("conventional", secondary=vbi.BoucWen())
+    spans = vbi.MultiSpanBeam([32.0] * 3, 2.658069e12, 6067.0, continuous=True, n_elements_per_span=16)
+    for n_cars in (1, 2) if quick else (1, 2, 4):
+        train = vbi.Train.repeat(car, n_cars, 30.0) if n_cars > 1 else car
+        cases.append((f"{n_cars} car(s), 3 × 32 m continuous", vbi.Problem(train, spans, 20.0, 2.00554e9, 0.02),
+                      N, ["span2_midspan", ("car1." if n_cars > 1 else "") + "body_bounce_acc", "contact_force"]))
+    for label, pb, n_s, outs in cases:
         r = vbi.Irregularity().sample(n_s, seed=0)(pb.axle_positions)
         t0 = time.perf_counter()
-        a = vbi.simulate(pb, r, outputs=OUTPUTS)
+        a = vbi.simulate(pb, r, outputs=outs)
         t_bf = time.perf_counter() - t0
         t0 = time.perf_counter()
-        rc = vbi.nonlinear.ReducedCrossing(pb, OUTPUTS)
+        rc = vbi.nonlinear.ReducedCrossing(pb, outs)
         t_map = time.perf_counter() - t0
         b = rc.simulate(r)
         t_rc = time.perf_counter() - t0
-        diff = max(float(np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))) for k in OUTPUTS)
-        rows.append([n_el, pb.n_modes, n_s, bu.fmt_s(t_bf), bu.fmt_s(t_rc), bu.fmt_s(t_map),
-                     f"{t_bf / t_rc:.1f}", f"{diff:.1e}"])
-    rep.table(["elements", "modes", "samples", "brute force", "reduced (total)", "of it: map",
-               "speed-up", "max rel. diff., sample by sample"], rows)
+        diff = max(float(np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))) for k in outs)
+        rows.append([label, pb.n_steps, pb.n_modes, pb.vehicle.n_axles, rc.m, n_s, bu.fmt_s(t_bf),
+                     bu.fmt_s(t_rc), bu.fmt_s(t_map), f"{t_bf / t_rc:.1f}", f"{diff:.1e}"])
+    rep.table(["problem", "steps", "modes", "axles", "pseudo-forces per step", "samples", "brute force",
+               "reduced (total)", "of it: map", "speed-up", "max rel. diff., sample by sample"], rows)
+    rep.line("The reduced recursion costs the same per sample whatever the bridge's modes; its "
+             "dense map grows as (steps · axles)² · pseudo-forces, which is what a train pays.")
 
     # ---------------------------------------------------------------- Table D
     rep.heading(f"Gaussian equivalent linearisation against Monte Carlo (N = {N})")
