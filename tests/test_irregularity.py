@@ -307,13 +307,36 @@ def test_on_tracks_chirp_z_equals_exact_evaluation(make, dx, n_points):
     np.testing.assert_allclose(s.on_grid(3.7, dx, n_points), exact[..., 0], rtol=0, atol=tol)
 
 
-def test_on_tracks_over_several_chunks_equals_exact_evaluation():
-    """More samples than one 16 MB transform buffer holds: every chunk starts from a zero
-    padding although the FFT may overwrite its input."""
-    s = PAPER.sample(700, seed=3)
-    x0 = np.array([0.0, -2.5, -17.5, -20.0])
+def test_on_tracks_one_transform_per_track_or_one_common_grid():
+    """Commensurate track starts (the paper's axles at dx = 0.4 m) share one grid of
+    spacing dx/4; incommensurate ones get a transform each. Both equal the exact sum."""
+    from vbi.track.samples import _common_grid
+
+    s = PAPER.sample(3, seed=8)
+    paper_axles = np.array([0.0, -2.5, -23.9, -26.4])
+    q, offsets, n_union = _common_grid(paper_axles, 0.4, 317, s.n_frequencies)
+    assert q == 4 and offsets.tolist() == [264, 239, 25, 0] and n_union == 264 + 4 * 316 + 1
+    odd = np.array([0.0, -np.sqrt(2.0), -17.3 * np.pi / 3])
+    assert _common_grid(odd, 0.4, 317, s.n_frequencies) is None
+    assert _common_grid(paper_axles[:1], 0.4, 317, s.n_frequencies) is None  # one track
+    for x0 in (paper_axles, odd):
+        fast = s.on_tracks(x0, 0.4, 317)
+        exact = s(x0[None, :] + 0.4 * np.arange(317)[:, None])
+        np.testing.assert_allclose(fast, exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
+
+
+@pytest.mark.parametrize("x0, n_samples, rows", [
+    # incommensurate: four transforms per sample, 235 samples per 16 MB chunk
+    ([0.0, -np.sqrt(2.0), -17.3, -20.0 * np.pi / 3], 700, [0, 1, 233, 234, 235, 236, 469, 470, 699]),
+    # the paper's axles: one common grid, 745 samples per chunk (two threads: 0–799, 800–1599)
+    ([0.0, -2.5, -23.9, -26.4], 1600, [0, 744, 745, 799, 800, 1544, 1545, 1599]),
+])
+def test_on_tracks_over_several_chunks_equals_exact_evaluation(x0, n_samples, rows):
+    """More samples than one 16 MB transform buffer holds (and split over the cores):
+    every chunk starts from a zero padding although the FFT may overwrite its input."""
+    s = PAPER.sample(n_samples, seed=3)
+    x0 = np.array(x0)
     fast = s.on_tracks(x0, 0.4, 317)
-    rows = [0, 1, 233, 234, 235, 236, 469, 470, 699]
     exact = np.stack([s[i](x0[None, :] + 0.4 * np.arange(317)[:, None]) for i in rows])
     np.testing.assert_allclose(fast[rows], exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
 

@@ -276,8 +276,11 @@ class IrregularitySamples:
         convolution :math:`w^{m^2/2}\\sum_k (C_{a,k} w^{k^2/2})\\,w^{-(m-k)^2/2}` (Bluestein
         1970), two FFTs of length L >= K + n_points − 1 per sample and track (the kernel's
         FFT is made once), exact to rounding for any Δω·dx — O(L log L) per sample and track
-        instead of O(K·n) for :meth:`__call__`. Other frequency sets fall back to
-        :meth:`__call__`.
+        instead of O(K·n) for :meth:`__call__`. When the track starts are multiples of
+        dx/q to rounding (q <= 64: the paper's axles at 0, 2.5, 23.9 and 26.4 m with
+        dx = 0.4 m need q = 4), every track lies on the one grid of spacing dx/q and a
+        single transform over it replaces one per track wherever that is cheaper. Other
+        frequency sets fall back to :meth:`__call__`.
 
         Parameters
         ----------
@@ -293,8 +296,6 @@ class IrregularitySamples:
         ndarray, shape (S, n_points, n_tracks), or (n_points, n_tracks) for ``samples[i]``
             Irregularity (m).
         """
-        from scipy import fft as sfft
-
         x0 = np.atleast_1d(np.asarray(x0, dtype=np.float64))
         if x0.ndim != 1 or not np.all(np.isfinite(x0)):
             raise ValueError(f"x0 must be a 1-D array of finite positions (m), got shape {x0.shape}")
@@ -304,6 +305,18 @@ class IrregularitySamples:
         if step is None:
             x = x0[None, :] + dx * np.arange(n_points, dtype=np.float64)[:, None]
             return self(x)
+        common = _common_grid(x0, dx, n_points, self.n_frequencies)
+        if common is not None:  # every track on one finer grid: one transform, not one per track
+            refine, offsets, n_union = common
+            union = self._chirp_z(step, np.array([x0.min()]), dx / refine, n_union)[..., 0]
+            picks = offsets[None, :] + refine * np.arange(n_points)[:, None]  # (n_points, tracks)
+            return self._finish(union[:, picks])
+        return self._finish(self._chirp_z(step, x0, dx, n_points))
+
+    def _chirp_z(self, step: float, x0: NDArray[np.float64], dx: float, n_points: int) -> NDArray[np.float64]:
+        """:meth:`on_tracks` for ω_k = ω_0 + k·step by Bluestein's transform, (S, n_points, tracks)."""
+        from scipy import fft as sfft
+
         n_s, n_k = self.n_samples, self.n_frequencies
         theta = step * dx  # w = e^{iθ}
         k = np.arange(n_k, dtype=np.float64)
@@ -331,7 +344,10 @@ class IrregularitySamples:
                 s1 = min(s_end, s0 + s_chunk)
                 buf = buffer[: s1 - s0]
                 buf[..., n_k:] = 0.0  # the padding (the transform below may overwrite its input)
-                np.multiply(np.exp(1j * self.phase[s0:s1])[:, None, :], track_chirp[None], out=buf[..., :n_k])
+                unit = np.empty((s1 - s0, n_k), dtype=np.complex128)  # e^{iφ}, by cos and sin
+                np.cos(self.phase[s0:s1], out=unit.real)
+                np.sin(self.phase[s0:s1], out=unit.imag)
+                np.multiply(unit[:, None, :], track_chirp[None], out=buf[..., :n_k])
                 spectrum = sfft.fft(buf, axis=-1, overwrite_x=True)
                 spectrum *= kernel_hat
                 values = sfft.ifft(spectrum, axis=-1, overwrite_x=True)[..., :n_points]
@@ -349,7 +365,7 @@ class IrregularitySamples:
                     f.result()
         else:
             run(0, n_s)
-        return self._finish(out)
+        return out
 
     def on_grid(self, x0: float, dx: float, n_points: int) -> NDArray[np.float64]:
         """The samples on the uniform grid :math:`x_m = x_0 + m\\,dx` (:meth:`on_tracks` with
@@ -357,3 +373,25 @@ class IrregularitySamples:
         if not math.isfinite(float(x0)):
             raise ValueError(f"x0 must be a finite number (m), got {x0!r}")
         return self.on_tracks([float(x0)], dx, n_points)[..., 0]
+
+
+def _common_grid(x0: NDArray[np.float64], dx: float, n_points: int, n_frequencies: int,
+                 max_refine: int = 64) -> tuple[int, NDArray[np.int64], int] | None:
+    """One grid x_min + i·dx/q (q <= ``max_refine``) holding every track x0[a] + m·dx, if
+    the track starts are such multiples to rounding (a vehicle's axles on a Δt that fits
+    its spacing: the paper's 2.5/23.9/26.4 m at 0.4 m need q = 4) and one transform over
+    it is cheaper than one per track. Returns (q, the tracks' first indices, grid points)."""
+    if x0.size < 2:
+        return None
+    span = x0 - x0.min()
+    for q in range(1, max_refine + 1):
+        index = span * (q / dx)
+        nearest = np.rint(index)
+        if np.all(np.abs(index - nearest) <= 8 * np.finfo(np.float64).eps * np.maximum(nearest, 1.0)):
+            n_union = int(nearest.max()) + q * (n_points - 1) + 1
+            # Bluestein's cost ~ transform length: one long grid against one grid per track
+            if n_frequencies + n_union <= 0.8 * x0.size * (n_frequencies + n_points):
+                return q, nearest.astype(np.int64), n_union
+            return None
+    return None
+
