@@ -393,15 +393,19 @@ def etdm(problem: Problem, irregularity=None, outputs: Iterable[str] | None = No
         EF = EF + emap.forces_from_rhs(emap._contact_values(mean_profile))  # Eq. 47: A E(r) + B
     n, na = emap.n_steps, emap.n_axles
     zero = np.zeros(1)
-    mean, std = {}, {}
-    force_sd = None
+    mean, std, lag = {}, {}, {}
+    force_sd = force_lag = None
     for spec in emap.specs:
         if spec.kind in ("contact", "unloading"):
             if force_sd is None:
-                force_sd = np.sqrt(np.einsum("iq,iq->i", Z, Z)).reshape(n, na)
+                Z3 = Z.reshape(n, na, -1)
+                force_sd = np.sqrt(np.einsum("jaq,jaq->ja", Z3, Z3))
+                # cov(F(t_{j−1}), F(t_j)); F(t_0) = 0 is deterministic
+                force_lag = np.vstack([np.zeros((1, na)), np.einsum("jaq,jaq->ja", Z3[:-1], Z3[1:])])
             scale = 1.0 if spec.kind == "contact" else -1.0 / problem.vehicle.axle_loads
             mean[spec.name] = np.vstack([np.zeros((1, na)), EF * scale])
             std[spec.name] = np.vstack([np.zeros((1, na)), force_sd * np.abs(scale)])
+            lag[spec.name] = np.vstack([np.zeros((1, na)), force_lag * scale**2])
             continue
         rows = emap.rows(spec)  # Ã of Eqs. 52–53
         mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
@@ -409,10 +413,11 @@ def etdm(problem: Problem, irregularity=None, outputs: Iterable[str] | None = No
         sd = np.sqrt(np.einsum("jq,jq->j", Y, Y))  # Eqs. 54–55, variance
         mean[spec.name] = np.concatenate([zero, mu])
         std[spec.name] = np.concatenate([zero, sd])
+        lag[spec.name] = np.concatenate([zero, zero, np.einsum("jq,jq->j", Y[:-1], Y[1:])])
     return Statistics(
         t=problem.t, mean=mean, std=std, method="etdm", elapsed=time.perf_counter() - start,
         info={"method": "dense", "covariance_rank": Z.shape[1], "n_unknowns": emap.N},
-        contact_force_factor=Z, explicit_map=emap,
+        contact_force_factor=Z, explicit_map=emap, lag_covariance=lag,
     )
 
 
@@ -457,6 +462,6 @@ def _etdm_marching(problem, irregularity, specs, mean_profile, factor_rtol, chun
     if mean_profile is not None:
         r_mean = evaluate_profile(problem, mean_profile)  # windowed, (n + 1, na)
         mean_excitation = r_mean.__getitem__
-    mean, std = march_moments(problem, specs, source, mean_excitation, chunk_size, workers)
+    mean, std, lag = march_moments(problem, specs, source, mean_excitation, chunk_size, workers)
     return Statistics(t=problem.t, mean=mean, std=std, method="etdm",
-                      elapsed=time.perf_counter() - start, info=info)
+                      elapsed=time.perf_counter() - start, info=info, lag_covariance=lag)

@@ -98,15 +98,21 @@ def history_arrays(taps: OutputTaps, problem: Problem, extra: tuple = ()) -> dic
 
 
 class _SumOfSquares:
-    """Accumulates ``Σ_c y_c(t_j)²`` over the batch for every output."""
+    """Accumulates ``Σ_c y_c(t_j)²`` and the lag-one products ``Σ_c y_c(t_{j−1})·y_c(t_j)``
+    over the batch for every output."""
 
     def __init__(self, taps: OutputTaps, problem: Problem):
         self.taps = taps
         self.total = history_arrays(taps, problem)
+        self.lag = history_arrays(taps, problem)
+        self._previous = {}
 
     def __call__(self, j, veh, bri, F):
         for name, value in self.taps(veh, bri, F).items():
             self.total[name][j] += np.einsum("c...,c...->...", value, value)
+            if j > 0:
+                self.lag[name][j] += np.einsum("c...,c...->...", self._previous[name], value)
+            self._previous[name] = np.array(value)  # the taps may return views of the state
 
 
 class _First:
@@ -141,7 +147,8 @@ def march_moments(problem: Problem, specs: tuple[OutputSpec, ...], source: Covar
 
     Returns
     -------
-    mean, std : dict name → (n + 1,) or (n + 1, n_axles) arrays
+    mean, std, lag : dict name → (n + 1,) or (n + 1, n_axles) arrays
+        ``lag[j] = cov(y(t_{j−1}), y(t_j))`` (0 at j = 0).
     """
     taps = OutputTaps(problem, specs)
     na = problem.vehicle.n_axles
@@ -155,12 +162,14 @@ def march_moments(problem: Problem, specs: tuple[OutputSpec, ...], source: Covar
     chunks = [slice(start, min(start + chunk_size, source.n_columns))
               for start in range(0, source.n_columns, chunk_size)]
     parts = march_columns(problem, source, chunks, lambda chunk: _SumOfSquares(taps, problem), workers)
-    total = _SumOfSquares(taps, problem).total
+    sums = _SumOfSquares(taps, problem)
+    total, lag = sums.total, sums.lag
     for part in parts:  # in chunk order: the same sums for any number of workers
         for name in total:
             total[name] += part.total[name]
+            lag[name] += part.lag[name]
     std = {name: np.sqrt(value) for name, value in total.items()}
-    return mean_run.value, std
+    return mean_run.value, std, lag
 
 
 def march_columns(problem: Problem, source: CovarianceColumns, chunks: list[slice],

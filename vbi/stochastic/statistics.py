@@ -6,9 +6,72 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.special import erfc
+from scipy.special import erfc, owens_t
 
-__all__ = ["Statistics"]
+__all__ = ["Statistics", "FirstPassage", "bivariate_normal_upper"]
+
+
+def _upper_tail(x):
+    """P[U > x] for a standard normal U."""
+    return 0.5 * erfc(x / np.sqrt(2.0))
+
+
+def bivariate_normal_upper(h, k, rho):
+    """P[U > h, V > k] for standard normal U, V with correlation ρ (|ρ| < 1), elementwise.
+
+    By Owen's T function (Owen 1956, Eq. 3.1): with Φ₂(x, y; ρ) the lower orthant,
+    Φ₂(x, y; ρ) = ½Φ(x) + ½Φ(y) − T(x, a_x) − T(y, a_y) − δ,
+    a_x = (y − ρx)/(x√(1 − ρ²)), a_y = (x − ρy)/(y√(1 − ρ²)), δ = ½ where xy < 0 or
+    (xy = 0 and x + y < 0), and P[U > h, V > k] = Φ₂(−h, −k; ρ). At x = 0, T(0, ±∞) = ±¼
+    is the limit taken with the sign of y − ρx; at x = y = 0, Sheppard's ¼ + arcsin(ρ)/(2π).
+    """
+    x, y, rho = np.broadcast_arrays(-np.asarray(h, dtype=float), -np.asarray(k, dtype=float),
+                                    np.asarray(rho, dtype=float))
+    c = np.sqrt(1.0 - rho**2)
+
+    def owen(u, v):  # T(u, (v − ρu)/(u c)), with its limit at u = 0
+        num = v - rho * u
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = num / (u * c)
+        return np.where(u == 0.0, 0.25 * np.sign(num), owens_t(u, np.where(u == 0.0, 0.0, a)))
+
+    delta = np.where((x * y < 0) | ((x * y == 0) & (x + y < 0)), 0.5, 0.0)
+    lower = 1.0 - 0.5 * _upper_tail(x) - 0.5 * _upper_tail(y) - owen(x, y) - owen(y, x) - delta
+    # x = y = 0: Sheppard's Φ₂(0, 0; ρ) = ¼ + arcsin(ρ)/(2π)
+    lower = np.where((x == 0.0) & (y == 0.0), 0.25 + np.arcsin(rho) / (2.0 * np.pi), lower)
+    return np.clip(lower, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class FirstPassage:
+    """:meth:`Statistics.first_passage`: exceedance of a level at some step of a crossing.
+
+    Attributes
+    ----------
+    level : float
+    initial : float
+        P[X(t_0) > b] summed over the components (axles).
+    expected_upcrossings : float
+        E[N⁺] = Σ_j Σ_a P[X_a(t_{j−1}) ≤ b < X_a(t_j)] of the discrete process (exact for a
+        Gaussian process with the given mean, std and lag-one covariance).
+    upper_bound : float
+        min(1, initial + E[N⁺]): a rigorous bound on P[X_a(t_j) > b for some j, a]
+        (exceeding at some step means exceeding at t_0 or upcrossing at least once;
+        Markov's inequality and the union bound).
+    poisson : float
+        1 − exp(−(initial + E[N⁺])): the Poisson estimate (independent upcrossings), the
+        classical first-passage approximation; close to the bound when both are small.
+    rate : ndarray
+        P[X(t_{j−1}) ≤ b < X(t_j)] per step (and axle), the shape of the output; entry 0 is
+        P[X(t_0) > b].
+    """
+
+    level: float
+    initial: float
+    expected_upcrossings: float
+    upper_bound: float
+    poisson: float
+    rate: np.ndarray = field(repr=False)
 
 
 @dataclass(frozen=True)
@@ -35,6 +98,9 @@ class Statistics:
         ETDM only: ``Z`` (n·n_axles × q) with ``cov(F_{1−n}) = Z Zᵀ`` (Eq. 48).
     explicit_map : ExplicitMap, optional
         Dense ETDM only: the map ``F = A r + B``.
+    lag_covariance : mapping name → ndarray, optional
+        ETDM (dense and marching): cov(y(t_{j−1}), y(t_j)), the shape of ``std[name]``, 0 at
+        j = 0; used by :meth:`upcrossings` and :meth:`first_passage`.
     evolutionary_psd : mapping name → ndarray, optional
         PEM only: the one-sided evolutionary PSD ``S_y(t_j, Ω_k)`` of each output,
         ``(n + 1, K)`` (``(n + 1, n_axles, K)`` for contact outputs), in (unit)²/(rad/m).
@@ -54,6 +120,7 @@ class Statistics:
     explicit_map: object | None = field(default=None, repr=False)
     evolutionary_psd: Mapping[str, np.ndarray] | None = field(default=None, repr=False)
     omega: np.ndarray | None = field(default=None, repr=False)
+    lag_covariance: Mapping[str, np.ndarray] | None = field(default=None, repr=False)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -97,3 +164,62 @@ class Statistics:
         with np.errstate(divide="ignore", invalid="ignore"):
             p = 0.5 * erfc((level - mu) / (sd * np.sqrt(2.0)))
         return np.where(sd > 0, p, (mu > level).astype(float))
+
+    def upcrossings(self, name: str, level: float) -> np.ndarray:
+        """Probability of an upcrossing of ``level`` in each step, P[X(t_{j−1}) ≤ b < X(t_j)].
+
+        For the Gaussian process of ETDM with means μ, standard deviations σ and lag-one
+        covariances c_j = cov(X(t_{j−1}), X(t_j)) (``lag_covariance``): with β = (b − μ)/σ
+        and ρ_j = c_j/(σ_{j−1}σ_j), ``P[X_j > b] − P[X_{j−1} > b, X_j > b]``, the second
+        term the bivariate normal upper orthant (:func:`bivariate_normal_upper`); a
+        deterministic X (σ = 0) enters as an indicator. Entry 0 is P[X(t_0) > b]. Shape of
+        ``mean[name]``. The sum over j is the expected number of upcrossings of the sampled
+        process (its discrete-time Rice formula).
+        """
+        if name not in self.mean:
+            raise KeyError(f"no statistics for {name!r}; available: {sorted(self.mean)}")
+        if self.lag_covariance is None or name not in self.lag_covariance:
+            raise ValueError(f"upcrossings need the lag-one covariance of {name!r}, which "
+                             f"{self.method!r} statistics do not carry; use vbi.etdm")
+        level = float(level)
+        if not np.isfinite(level):
+            raise ValueError(f"level must be a finite number, got {level!r}")
+        mu, sd = np.asarray(self.mean[name]), np.asarray(self.std[name])
+        lag = np.asarray(self.lag_covariance[name])
+        p_above = self.exceedance(name, level)
+        m0, m1, s0, s1, c = mu[:-1], mu[1:], sd[:-1], sd[1:], lag[1:]
+        both_random = (s0 > 0) & (s1 > 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rho = np.clip(c / (s0 * s1), -1.0, 1.0)
+            b0, b1 = (level - m0) / s0, (level - m1) / s1
+            # ρ = ±1 to rounding (a step much shorter than the correlation time): the
+            # orthant of two equal (or opposite) variables
+            degenerate = np.abs(rho) > 1.0 - 1e-14
+            safe = np.where(degenerate | ~both_random, 0.0, rho)
+            joint = bivariate_normal_upper(np.where(both_random, b0, 0.0), np.where(both_random, b1, 0.0), safe)
+            joint = np.where(degenerate & (rho > 0), np.minimum(p_above[:-1], p_above[1:]), joint)
+            joint = np.where(degenerate & (rho < 0), np.maximum(p_above[:-1] + p_above[1:] - 1.0, 0.0), joint)
+        # a deterministic X(t_{j−1}) or X(t_j): the joint probability is a product
+        joint = np.where(both_random, joint, p_above[:-1] * p_above[1:])
+        rate = np.empty_like(p_above)
+        rate[0] = p_above[0]
+        rate[1:] = np.maximum(p_above[1:] - joint, 0.0)
+        return rate
+
+    def first_passage(self, name: str, level: float) -> FirstPassage:
+        """Probability that ``name`` exceeds ``level`` at some step (and some axle).
+
+        From :meth:`upcrossings`: a rigorous upper bound initial + E[N⁺] (capped at 1) and
+        the Poisson estimate 1 − exp(−(initial + E[N⁺])), with the components (axles)
+        counted together. For contact loss, ``first_passage("wheel_unloading", 1.0)``:
+        G + F < 0 at some step of the linear-contact crossing, which is exactly when the
+        wheel would leave the rail (the two crossings coincide until then).
+        """
+        rate = self.upcrossings(name, level)
+        initial = float(np.sum(rate[0]))
+        expected = float(np.sum(rate[1:]))
+        total = initial + expected
+        rate.setflags(write=False)
+        return FirstPassage(level=float(level), initial=initial, expected_upcrossings=expected,
+                            upper_bound=min(1.0, total), poisson=float(-np.expm1(-total)), rate=rate)
+
