@@ -94,6 +94,11 @@ def test_contact_loss_count_is_the_linear_first_passage():
     assert st.lower_95[i] < p[i] < st.upper_95[i]
     # the point-in-time Gaussian probability grows with speed and is a probability
     assert 0 <= st.gaussian[0] < st.gaussian[1] <= 1
+    # max_t P[X(t) > b] <= P[first passage] <= min(1, E[N⁺]) (rigorous), Poisson below the bound;
+    # at 70 m/s the ETDM first passage (0.10) lies inside the Monte Carlo interval (1/40)
+    assert np.all(st.gaussian <= st.upcrossing_bound) and np.all(st.poisson <= st.upcrossing_bound)
+    assert st.lower_95[1] < st.poisson[1] < st.upper_95[1]
+    assert st.poisson[0] < 1e-9 and st.lost[0] == 0
     assert len(st.rows()) == 2 + 2
     with pytest.raises(ValueError):
         st.probability[0] = 0.5  # read-only

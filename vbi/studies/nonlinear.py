@@ -207,6 +207,11 @@ class ContactLossStudy:
         Clopper–Pearson 95 % interval of p (upper_95 = 1 − 0.025^(1/N) when lost = 0).
     gaussian : (n_speeds,) ndarray
         Linear ETDM: max over t and axles of P[−F/G > 1] (a point-in-time probability).
+    poisson, upcrossing_bound : (n_speeds,) ndarray
+        Linear ETDM, first passage of −F/G above 1 at some step and axle
+        (:meth:`vbi.Statistics.first_passage`): the Poisson estimate 1 − exp(−E[N⁺]) and the
+        rigorous upper bound min(1, E[N⁺]), E[N⁺] the expected number of discrete
+        upcrossings (by the lag-one covariances of ETDM).
     linear_lost : (n_speeds,) int ndarray or None
         Crossings of the linear-contact system with G + F < 0 somewhere (the same samples):
         equal to ``lost``, since the two systems coincide until the first lift-off.
@@ -223,6 +228,8 @@ class ContactLossStudy:
     lower_95: np.ndarray
     upper_95: np.ndarray
     gaussian: np.ndarray
+    poisson: np.ndarray
+    upcrossing_bound: np.ndarray
     linear_lost: np.ndarray | None
     elapsed_mc: np.ndarray
     elapsed_etdm: np.ndarray
@@ -230,12 +237,14 @@ class ContactLossStudy:
     def rows(self) -> list[str]:
         """A text table, one line per speed."""
         head = (f"{'v (m/s)':>8} {'dt (ms)':>8} {'MCS lost':>9} {'p_MCS':>7} {'SE':>7} "
-                f"{'95 % interval':>17} {'Gaussian max_t P[-F/G>1]':>25}")
+                f"{'95 % interval':>17} {'ETDM Poisson':>13} {'ETDM bound':>11} "
+                f"{'Gaussian max_t P[-F/G>1]':>25}")
         out = [head, "-" * len(head)]
         for i, v in enumerate(self.speeds):
             out.append(f"{v:8.1f} {1e3 * self.dt[i]:8.3f} {self.lost[i]:>4d}/{self.n_samples:<4d} "
                        f"{self.probability[i]:7.3f} {self.standard_error[i]:7.3f} "
-                       f"[{self.lower_95[i]:6.3f}, {self.upper_95[i]:6.3f}] {self.gaussian[i]:25.2e}")
+                       f"[{self.lower_95[i]:6.3f}, {self.upper_95[i]:6.3f}] {self.poisson[i]:13.3g} "
+                       f"{self.upcrossing_bound[i]:11.3g} {self.gaussian[i]:25.2e}")
         return out
 
 
@@ -256,6 +265,10 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
     * Gaussian: linear ETDM of the wheel unloading ratio −F/G, the largest over time and
       axles of P[−F/G > 1] (:meth:`vbi.Statistics.exceedance`). A point-in-time
       probability: it bounds the probability of losing contact at least once from below.
+    * First passage from the same ETDM run (:meth:`vbi.Statistics.first_passage`): the
+      expected number E[N⁺] of discrete upcrossings of −F/G through 1 over all steps and
+      axles, from the means, standard deviations and lag-one covariances; min(1, E[N⁺])
+      bounds the probability from above, 1 − exp(−E[N⁺]) is the Poisson estimate.
 
     Parameters
     ----------
@@ -294,6 +307,7 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
     k = len(speeds)
     dts, lost, lin_lost = np.empty(k), np.zeros(k, dtype=int), np.zeros(k, dtype=int)
     gaussian, t_mc, t_etdm = np.empty(k), np.empty(k), np.empty(k)
+    poisson, bound = np.empty(k), np.empty(k)
     for i, v in enumerate(speeds):
         p = paper_problem(model, speed=float(v), dt=resolving_dt(float(v), band_max(spectrum), margin),
                           approach=approach, taper=taper)
@@ -301,6 +315,8 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
         t0 = time.perf_counter()
         lin = etdm(p, spectrum, outputs=["wheel_unloading"])
         gaussian[i] = float(np.max(lin.exceedance("wheel_unloading", 1.0)))
+        passage = lin.first_passage("wheel_unloading", 1.0)
+        poisson[i], bound[i] = passage.poisson, passage.upper_bound
         t_etdm[i] = time.perf_counter() - t0
         t0 = time.perf_counter()
         loss = p.replace(contact="loss")
@@ -322,12 +338,12 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
 
         lower = np.where(lost > 0, beta_distribution.ppf(0.025, lost, n_samples - lost + 1), 0.0)
         upper = np.where(lost < n_samples, beta_distribution.ppf(0.975, lost + 1, n_samples - lost), 1.0)
-    arrays = [speeds, dts, lost, prob, se, lower, upper, gaussian, t_mc, t_etdm]
+    arrays = [speeds, dts, lost, prob, se, lower, upper, gaussian, poisson, bound, t_mc, t_etdm]
     if check_linear:
         arrays.append(lin_lost)
     for a in arrays:
         a.setflags(write=False)
     return ContactLossStudy(speeds=speeds, dt=dts, n_samples=n_samples, lost=lost, probability=prob,
                             standard_error=se, lower_95=lower, upper_95=upper, gaussian=gaussian,
-                            linear_lost=lin_lost if check_linear else None, elapsed_mc=t_mc,
+                            poisson=poisson, upcrossing_bound=bound, linear_lost=lin_lost if check_linear else None, elapsed_mc=t_mc,
                             elapsed_etdm=t_etdm)

@@ -521,8 +521,9 @@ def plot_contact_loss(study, ax=None, log: bool = True):
 
     Monte Carlo fractions with ± one binomial standard error (markers with caps) and the
     Clopper–Pearson 95 % interval (thin grey bars); on the log axis a speed without any
-    lift-off is drawn at its 95 % upper bound (a downward triangle). The Gaussian
-    point-in-time estimate of linear ETDM as a line. ``log``: logarithmic probability
+    lift-off is drawn at its 95 % upper bound (a downward triangle). Linear ETDM as lines:
+    the first-passage Poisson estimate and upper bound (discrete upcrossings) and the
+    Gaussian point-in-time probability. ``log``: logarithmic probability
     axis (else linear, 0 to 1). Speed in m/s below, km/h above. Returns the Axes.
     """
     ax = _axes(ax, (6.0, 3.9))
@@ -533,8 +534,13 @@ def plot_contact_loss(study, ax=None, log: bool = True):
     hit = np.asarray(study.lost) > 0 if log else np.ones(v.size, dtype=bool)
     floor = 0.3 / study.n_samples if log else 0.0
     plot = ax.semilogy if log else ax.plot
+    poisson, bound = np.asarray(study.poisson), np.asarray(study.upcrossing_bound)
+    plot(v, np.maximum(poisson, 1e-300) if log else poisson, color="#b5402a", lw=1.6, marker=".",
+         label="linear ETDM, first passage: Poisson 1 − exp(−E[N⁺])")
+    plot(v, np.maximum(bound, 1e-300) if log else bound, color="#b5402a", lw=1.0, ls="--",
+         label="linear ETDM, first passage: bound min(1, E[N⁺])")
     plot(v, np.maximum(gauss, 1e-300) if log else gauss, color="#1f5a99", lw=1.5, marker=".",
-         label="Gaussian, linear ETDM: max over t, axles of P[−F/G > 1]")
+         label="linear ETDM, point in time: max over t, axles of P[−F/G > 1]")
     ax.vlines(v[hit], np.maximum(lo[hit], floor), hi[hit], color="#999999", lw=3.0, alpha=0.6,
               label="Monte Carlo 95 % interval")
     ax.errorbar(v[hit], p[hit], yerr=[np.minimum(se[hit], p[hit] - 0.999 * floor), se[hit]], fmt="o",
