@@ -536,11 +536,11 @@ def plot_contact_loss(study, ax=None, log: bool = True):
     plot = ax.semilogy if log else ax.plot
     poisson, bound = np.asarray(study.poisson), np.asarray(study.upcrossing_bound)
     plot(v, np.maximum(poisson, 1e-300) if log else poisson, color="#b5402a", lw=1.6, marker=".",
-         label="linear ETDM, first passage: Poisson 1 − exp(−E[N⁺])")
+         label="ETDM first passage: Poisson 1 − exp(−E[N⁺])")
     plot(v, np.maximum(bound, 1e-300) if log else bound, color="#b5402a", lw=1.0, ls="--",
-         label="linear ETDM, first passage: bound min(1, E[N⁺])")
+         label="ETDM first passage: bound min(1, E[N⁺])")
     plot(v, np.maximum(gauss, 1e-300) if log else gauss, color="#1f5a99", lw=1.5, marker=".",
-         label="linear ETDM, point in time: max over t, axles of P[−F/G > 1]")
+         label="ETDM point in time: max P[−F/G > 1]")
     ax.vlines(v[hit], np.maximum(lo[hit], floor), hi[hit], color="#999999", lw=3.0, alpha=0.6,
               label="Monte Carlo 95 % interval")
     ax.errorbar(v[hit], p[hit], yerr=[np.minimum(se[hit], p[hit] - 0.999 * floor), se[hit]], fmt="o",
@@ -548,13 +548,13 @@ def plot_contact_loss(study, ax=None, log: bool = True):
     if log and np.any(~hit):
         ax.plot(v[~hit], hi[~hit], "v", color="#222222", mfc="none", ms=6,
                 label="no lift-off in N: 95 % upper bound")
-    if log:
+    if log:  # room below the curves for the legend
         low = min(np.min(gauss[gauss > 0], initial=1.0), floor)
-        ax.set_ylim(max(low / 3, 1e-12), 1.6)
+        ax.set_ylim(max(low / 50, 1e-12), 1.6)
         ax.legend(loc="lower right", fontsize=7.5)
     else:
         ax.set_ylim(-0.03, 1.05)
-        ax.legend(loc="upper left", fontsize=7.5)
+        ax.legend(loc="lower right", bbox_to_anchor=(1.0, 0.22), fontsize=7.5)
     ax.set_xlabel("Speed v (m/s)")
     ax.set_ylabel("probability")
     top = ax.secondary_xaxis("top", functions=(lambda x: 3.6 * x, lambda x: x / 3.6))
