@@ -181,8 +181,10 @@ def crossings(rep, quick: bool) -> None:
     spans = vbi.MultiSpanBeam([32.0] * 3, 2.658069e12, 6067.0, continuous=True, n_elements_per_span=16)
     for n_cars in (1, 2) if quick else (1, 2, 4):
         train = vbi.Train.repeat(car, n_cars, 30.0) if n_cars > 1 else car
-        cases.append((f"{n_cars} car(s), 3 × 32 m continuous", vbi.Problem(train, spans, 20.0, 2.00554e9, 0.02),
-                      N, ["span2_midspan", ("car1." if n_cars > 1 else "") + "body_bounce_acc", "contact_force"]))
+        body = ("car1." if n_cars > 1 else "") + "body_bounce_acc"
+        problem = vbi.Problem(train, spans, 20.0, 2.00554e9, 0.02)
+        cases.append((f"{n_cars} car(s), 3 × 32 m continuous", problem, N,
+                      ["span2_midspan", body, "contact_force"]))
     for label, pb, n_s, outs in cases:
         r = vbi.Irregularity().sample(n_s, seed=0)(pb.axle_positions)
         t0 = time.perf_counter()

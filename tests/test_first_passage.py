@@ -38,7 +38,8 @@ def test_bivariate_upper_orthant_equals_scipy():
     rng = np.random.default_rng(0)
     cases = [(0.0, 0.0, 0.5), (0.0, 0.0, -0.7), (0.0, 1.0, 0.3), (1.0, 0.0, -0.3), (0.0, -1.0, 0.9),
              (-2.0, 0.0, 0.99), (3.0, 3.0, 0.9999), (2.5, 2.6, 0.999999), (-1.0, 2.0, 0.0)]
-    cases += [tuple(v) for v in np.c_[rng.normal(0, 2, 100), rng.normal(0, 2, 100), rng.uniform(-0.999, 0.999, 100)]]
+    random = np.c_[rng.normal(0, 2, 100), rng.normal(0, 2, 100), rng.uniform(-0.999, 0.999, 100)]
+    cases += [tuple(v) for v in random]
     h, k, rho = map(np.array, zip(*cases))
     got = bivariate_normal_upper(h, k, rho)
     ref = [multivariate_normal(mean=[0, 0], cov=[[1, r], [r, 1]]).cdf([-a, -b]) for a, b, r in cases]
@@ -57,8 +58,9 @@ def test_lag_covariance_dense_equals_marching(crossing):
         assert lag_diff <= 2.0 * var_diff + 1e-10, name
         assert dense.lag_covariance[name].shape == dense.std[name].shape
         assert np.all(dense.lag_covariance[name][:1] == 0)
-    assert np.max(np.abs(dense.lag_covariance["body_bounce_acc"] - marching.lag_covariance["body_bounce_acc"])) \
-        < 1e-9 * np.max(dense.std["body_bounce_acc"]) ** 2
+    body = "body_bounce_acc"
+    assert np.max(np.abs(dense.lag_covariance[body] - marching.lag_covariance[body])) \
+        < 1e-9 * np.max(dense.std[body]) ** 2
     # Cauchy–Schwarz: |cov(X_{j−1}, X_j)| <= σ_{j−1} σ_j
     sd, lag = dense.std["bridge_midspan"], dense.lag_covariance["bridge_midspan"]
     assert np.all(np.abs(lag[1:]) <= sd[:-1] * sd[1:] * (1 + 1e-12) + 1e-300)

@@ -248,8 +248,8 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
     the brute-force Newton crossing to the Newton tolerance. The recursion's cost per
     step is mostly a fixed number of small array operations, so consecutive batches run
     as one pass of up to :meth:`ReducedCrossing.samples_per_pass` samples (256 MiB); each
-    sample's Newton iteration is its own, so the grouping does not change the results. ``tol``, ``max_iterations``:
-    Newton's (see :func:`vbi.nonlinear.simulate_nonlinear`).
+    sample's Newton iteration is its own, so the grouping does not change the results.
+    ``tol``, ``max_iterations``: Newton's (see :func:`vbi.nonlinear.simulate_nonlinear`).
 
     Returns
     -------
@@ -269,9 +269,7 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
     names = [s.name for s in reduced.specs]
     sizes = [min(batch_size, n_samples - i) for i in range(0, n_samples, batch_size)]
     seeds, _ = batch_seeds(seed, len(sizes))
-    # The recursion's cost per step is mostly fixed (a few dozen array operations on
-    # (S, m) arrays), so consecutive batches run as one pass of up to `pass_size`
-    # samples; the batches (their seeds, samples and sums) stay those of monte_carlo.
+    # consecutive batches in one pass; each keeps its seed, samples and sums
     pass_size = max(batch_size, reduced.samples_per_pass())
     batches, max_iters, b = [], 0, 0
     while b < len(sizes):

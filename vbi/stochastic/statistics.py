@@ -196,7 +196,8 @@ class Statistics:
             # orthant of two equal (or opposite) variables
             degenerate = np.abs(rho) > 1.0 - 1e-14
             safe = np.where(degenerate | ~both_random, 0.0, rho)
-            joint = bivariate_normal_upper(np.where(both_random, b0, 0.0), np.where(both_random, b1, 0.0), safe)
+            joint = bivariate_normal_upper(np.where(both_random, b0, 0.0),
+                                           np.where(both_random, b1, 0.0), safe)
             joint = np.where(degenerate & (rho > 0), np.minimum(p_above[:-1], p_above[1:]), joint)
             joint = np.where(degenerate & (rho < 0), np.maximum(p_above[:-1] + p_above[1:] - 1.0, 0.0), joint)
         # a deterministic X(t_{j−1}) or X(t_j): the joint probability is a product

@@ -345,5 +345,6 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
         a.setflags(write=False)
     return ContactLossStudy(speeds=speeds, dt=dts, n_samples=n_samples, lost=lost, probability=prob,
                             standard_error=se, lower_95=lower, upper_95=upper, gaussian=gaussian,
-                            poisson=poisson, upcrossing_bound=bound, linear_lost=lin_lost if check_linear else None, elapsed_mc=t_mc,
+                            poisson=poisson, upcrossing_bound=bound,
+                            linear_lost=lin_lost if check_linear else None, elapsed_mc=t_mc,
                             elapsed_etdm=t_etdm)
