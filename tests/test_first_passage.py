@@ -8,8 +8,10 @@ system, so ETDM and the Monte Carlo mean count must agree within sampling error.
 
 from __future__ import annotations
 
+import math
 import warnings
 
+import mpmath
 import numpy as np
 import pytest
 from scipy.stats import multivariate_normal
@@ -44,6 +46,54 @@ def test_bivariate_upper_orthant_equals_scipy():
     got = bivariate_normal_upper(h, k, rho)
     ref = [multivariate_normal(mean=[0, 0], cov=[[1, r], [r, 1]]).cdf([-a, -b]) for a, b, r in cases]
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
+    # ρ = ±1 in closed form
+    assert bivariate_normal_upper(1.0, 1.5, 1.0) == pytest.approx(0.5 * math.erfc(1.5 / math.sqrt(2)), rel=1e-15)
+    # V = −U: P[U > −1.5, −U > −1] = P[−1.5 < U < 1]; and P[U > −1, −U > 1.5] = 0
+    assert bivariate_normal_upper(-1.5, -1.0, -1.0) == pytest.approx(
+        0.5 * math.erfc(-1.5 / math.sqrt(2)) + 0.5 * math.erfc(-1.0 / math.sqrt(2)) - 1.0, rel=1e-14)
+    assert bivariate_normal_upper(-1.0, 1.5, -1.0) == 0.0
+    inf = np.inf
+    np.testing.assert_array_equal(bivariate_normal_upper([inf, 0.3, -inf, -inf], [0.3, inf, -inf, 0.0], 0.5),
+                                  [0.0, 0.0, 1.0, 0.5])
+    for bad in ((0.0, 0.0, 1.2), (np.nan, 0.0, 0.5)):
+        with pytest.raises(ValueError, match="rho must lie|NaN"):
+            bivariate_normal_upper(*bad)
+
+
+def _orthant_by_quadrature(h, k, rho):
+    """P[U > h, V > k] = ∫_h^∞ φ(u) Q((k − ρu)/√(1 − ρ²)) du to 40 digits (mpmath)."""
+    with mpmath.workdps(40):
+        h, k, rho = mpmath.mpf(h), mpmath.mpf(k), mpmath.mpf(rho)
+        s = mpmath.sqrt(1 - rho**2)
+        step = (k * rho if rho > 0 else h)  # where the conditional tail turns on
+        points = sorted({h, max(h, step), max(h, step) + 1, max(h, step) + 6})
+        return float(mpmath.quad(lambda u: mpmath.npdf(u) * mpmath.ncdf(-(k - rho * u) / s), points + [mpmath.inf]))
+
+
+def test_bivariate_upper_orthant_keeps_relative_accuracy_in_the_far_tail():
+    """Both levels in the same tail (an upcrossing far above the mean): relative accuracy;
+    one moderate and one far out: Owen's terms of size Φ(−1) cancel to ~1e-17 absolute."""
+    same_tail = [(6.0, 6.0, 0.5), (8.0, 8.0, 0.9), (9.0, 9.0, 0.999), (7.0, 7.2, 0.99), (5.0, 5.0, 0.9999),
+                 (8.0, -8.0, 0.5), (-8.0, 8.0, -0.5)]
+    for h, k, r in same_tail:
+        assert float(bivariate_normal_upper(h, k, r)) == pytest.approx(_orthant_by_quadrature(h, k, r),
+                                                                       rel=1e-10), (h, k, r)
+    for h, k, r in [(-1.0, 8.0, 0.3), (8.0, -1.0, 0.3), (0.0, 8.0, 0.9), (8.0, 0.0, 0.2)]:
+        assert abs(float(bivariate_normal_upper(h, k, r)) - _orthant_by_quadrature(h, k, r)) < 1e-16
+
+
+def test_expected_upcrossings_of_a_stationary_process_far_above_the_mean():
+    """A stationary Gaussian sequence with lag-one correlation ρ: E[N⁺] = n·P[X0 <= b < X1],
+    relative to 40-digit quadrature also 8σ above the mean."""
+    n, rho = 2000, 0.999
+    for level in (3.0, 8.0):
+        stats = vbi.Statistics(t=np.arange(n + 1.0), mean={"x": np.zeros(n + 1)}, std={"x": np.ones(n + 1)},
+                               method="etdm", lag_covariance={"x": np.r_[0.0, np.full(n, rho)]})
+        fp = stats.first_passage("x", level)
+        tail = 0.5 * math.erfc(level / math.sqrt(2))
+        expected = n * (tail - _orthant_by_quadrature(level, level, rho))
+        assert fp.expected_upcrossings == pytest.approx(expected, rel=1e-8), level
+        assert fp.initial == pytest.approx(tail, rel=1e-14)
 
 
 def test_lag_covariance_dense_equals_marching(crossing):

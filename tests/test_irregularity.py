@@ -325,20 +325,27 @@ def test_on_tracks_one_transform_per_track_or_one_common_grid():
         np.testing.assert_allclose(fast, exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
 
 
-@pytest.mark.parametrize("x0, n_samples, rows", [
-    # incommensurate: four transforms per sample, 235 samples per 16 MB chunk
-    ([0.0, -np.sqrt(2.0), -17.3, -20.0 * np.pi / 3], 700, [0, 1, 233, 234, 235, 236, 469, 470, 699]),
-    # the paper's axles: one common grid, 745 samples per chunk (two threads: 0–799, 800–1599)
-    ([0.0, -2.5, -23.9, -26.4], 1600, [0, 744, 745, 799, 800, 1544, 1545, 1599]),
+@pytest.mark.parametrize("cores", [1, 2, 3])
+@pytest.mark.parametrize("x0, n_samples", [
+    ([0.0, -np.sqrt(2.0), -17.3, -20.0 * np.pi / 3], 700),  # incommensurate: a transform per track
+    ([0.0, -2.5, -23.9, -26.4], 1600),  # the paper's axles at dx = 0.4 m: one common grid
 ])
-def test_on_tracks_over_several_chunks_equals_exact_evaluation(x0, n_samples, rows):
-    """More samples than one 16 MB transform buffer holds (and split over the cores):
-    every chunk starts from a zero padding although the FFT may overwrite its input."""
+def test_on_tracks_over_several_chunks_equals_exact_evaluation(monkeypatch, cores, x0, n_samples):
+    """More samples than one 128 MiB buffer budget holds, split over 1–3 threads: every
+    chunk starts from a zero padding although the FFT may overwrite its input, and every
+    sample equals the exact sum (every 7th checked, so every chunk is)."""
+    import vbi.track.samples as samples_module
+
+    monkeypatch.setattr(samples_module, "usable_cores", lambda: cores)
     s = PAPER.sample(n_samples, seed=3)
     x0 = np.array(x0)
     fast = s.on_tracks(x0, 0.4, 317)
-    exact = np.stack([s[i](x0[None, :] + 0.4 * np.arange(317)[:, None]) for i in rows])
+    rows = list(range(0, n_samples, 7)) + [n_samples - 1]
+    exact = s[np.array(rows)](x0[None, :] + 0.4 * np.arange(317)[:, None])  # one BLAS product
     np.testing.assert_allclose(fast[rows], exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
+    if cores == 2:  # the same bits whatever the thread count
+        monkeypatch.setattr(samples_module, "usable_cores", lambda: 1)
+        np.testing.assert_array_equal(s.on_tracks(x0, 0.4, 317), fast)
 
 
 # --------------------------------------------------------------------------- statistics

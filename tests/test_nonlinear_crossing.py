@@ -294,6 +294,13 @@ def test_reduced_monte_carlo_does_not_depend_on_how_batches_are_grouped(monkeypa
         assert rel(together.std[name][1:], apart.std[name][1:]) < 1e-12, name
 
 
+def test_reduced_monte_carlo_names_step_time_and_samples_when_newton_fails():
+    p = vbi.paper_problem("simplified", dt=0.05, secondary=vbi.BoucWen())
+    with pytest.raises(vbi.NewtonConvergenceError, match=r"at step \d+ \(t = .* s\).*count from sample 0 "
+                                                         r"of the run, the first of batch 0"):
+        reduced_monte_carlo(p, n_samples=6, seed=1, batch_size=3, max_iterations=1)
+
+
 # ---------------------------------------------------------------------- linearisation
 def test_gaussian_linearization_with_alpha_one_is_linear_marching_etdm():
     outs = ["bridge_midspan", "body_bounce_acc", "contact_force", "beta_c"]

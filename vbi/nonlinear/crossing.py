@@ -176,7 +176,7 @@ def _flow_n1_symmetric(A, cp, gamma, dy, z0, d0, d1):
     """:func:`flow_n1` for β = γ (the default element): dw/dτ = A while w < 0, so w
     reaches 0 at τ_0 = −w0/A, then w = A/c + (max(w0, 0) − A/c)·e^(−c (τ − τ_0)), c = β + γ."""
     step = (d1 - d0) / dy
-    s = np.copysign(1.0, step)  # d1 − d0 is never −0.0: a zero step counts as loading
+    s = np.where(step >= 0, 1.0, -1.0)  # a zero step counts as loading
     tau = np.abs(step)
     w0 = s * z0 / dy
     t0 = np.maximum(-w0, 0.0) / A  # travel to w = 0 (0 when w0 >= 0)

@@ -53,7 +53,7 @@ from ..stochastic.explicit import (
 )
 from ..stochastic.montecarlo import batch_irregularity, batch_seeds, batch_sums, combine_batches
 from ..stochastic.statistics import Statistics
-from .crossing import CrossingModel, _fail, newton
+from .crossing import CrossingModel, NewtonConvergenceError, _fail, newton
 
 __all__ = ["ReducedCrossing", "ReducedResult", "reduced_monte_carlo"]
 
@@ -248,7 +248,8 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
     the brute-force Newton crossing to the Newton tolerance. The recursion's cost per
     step is mostly a fixed number of small array operations, so consecutive batches run
     as one pass of up to :meth:`ReducedCrossing.samples_per_pass` samples (256 MiB); each
-    sample's Newton iteration is its own, so the grouping does not change the results.
+    sample's Newton iteration is its own, so the grouping changes the results only by the
+    rounding of the BLAS products (measured 1e-16 of the contact force).
     ``tol``, ``max_iterations``: Newton's (see :func:`vbi.nonlinear.simulate_nonlinear`).
 
     Returns
@@ -277,7 +278,11 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
         while group[-1] + 1 < len(sizes) and sum(sizes[i] for i in group) + sizes[group[-1] + 1] <= pass_size:
             group.append(group[-1] + 1)
         drawn = [batch_irregularity(problem, irregularity, seeds[i], sizes[i]) for i in group]
-        res = reduced.simulate(np.concatenate([r for r, _ in drawn]), tol, max_iterations)
+        try:
+            res = reduced.simulate(np.concatenate([r for r, _ in drawn]), tol, max_iterations)
+        except NewtonConvergenceError as error:  # name the samples of the whole run
+            raise NewtonConvergenceError(f"{error} (sample numbers count from sample {sum(sizes[:b])} "
+                                         f"of the run, the first of batch {b})") from error
         max_iters = max(max_iters, int(res.newton_iterations.max()))
         start_row = 0
         for i, (_, n_frequencies) in zip(group, drawn):

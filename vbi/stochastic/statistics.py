@@ -6,7 +6,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.special import erfc, owens_t
+from scipy.special import erfc, ndtr, owens_t
 
 __all__ = ["Statistics", "FirstPassage", "bivariate_normal_upper"]
 
@@ -16,17 +16,15 @@ def _upper_tail(x):
     return 0.5 * erfc(x / np.sqrt(2.0))
 
 
-def bivariate_normal_upper(h, k, rho):
-    """P[U > h, V > k] for standard normal U, V with correlation ρ (|ρ| < 1), elementwise.
+def _lower_orthant(x, y, rho):
+    """Φ₂(x, y; ρ) by Owen's T function (Owen 1956, Eq. 3.1), for |ρ| < 1.
 
-    By Owen's T function (Owen 1956, Eq. 3.1): with Φ₂(x, y; ρ) the lower orthant,
-    Φ₂(x, y; ρ) = ½Φ(x) + ½Φ(y) − T(x, a_x) − T(y, a_y) − δ,
-    a_x = (y − ρx)/(x√(1 − ρ²)), a_y = (x − ρy)/(y√(1 − ρ²)), δ = ½ where xy < 0 or
-    (xy = 0 and x + y < 0), and P[U > h, V > k] = Φ₂(−h, −k; ρ). At x = 0, T(0, ±∞) = ±¼
-    is the limit taken with the sign of y − ρx; at x = y = 0, Sheppard's ¼ + arcsin(ρ)/(2π).
+    Φ₂ = ½Φ(x) + ½Φ(y) − T(x, a_x) − T(y, a_y) − δ, a_x = (y − ρx)/(x√(1 − ρ²)),
+    a_y = (x − ρy)/(y√(1 − ρ²)), δ = ½ where xy < 0 or (xy = 0 and x + y < 0). At x = 0,
+    T(0, ±∞) = ±¼ is the limit taken with the sign of y − ρx; at x = y = 0, Sheppard's
+    ¼ + arcsin(ρ)/(2π). Accurate to rounding relative to Φ₂ where x, y <= 0 (no term near
+    ½ cancels); :func:`bivariate_normal_upper` reflects the other quadrants onto that one.
     """
-    x, y, rho = np.broadcast_arrays(-np.asarray(h, dtype=float), -np.asarray(k, dtype=float),
-                                    np.asarray(rho, dtype=float))
     c = np.sqrt(1.0 - rho**2)
 
     def owen(u, v):  # T(u, (v − ρu)/(u c)), with its limit at u = 0
@@ -36,10 +34,57 @@ def bivariate_normal_upper(h, k, rho):
         return np.where(u == 0.0, 0.25 * np.sign(num), owens_t(u, np.where(u == 0.0, 0.0, a)))
 
     delta = np.where((x * y < 0) | ((x * y == 0) & (x + y < 0)), 0.5, 0.0)
-    lower = 1.0 - 0.5 * _upper_tail(x) - 0.5 * _upper_tail(y) - owen(x, y) - owen(y, x) - delta
-    # x = y = 0: Sheppard's Φ₂(0, 0; ρ) = ¼ + arcsin(ρ)/(2π)
-    lower = np.where((x == 0.0) & (y == 0.0), 0.25 + np.arcsin(rho) / (2.0 * np.pi), lower)
-    return np.clip(lower, 0.0, 1.0)
+    out = 0.5 * ndtr(x) + 0.5 * ndtr(y) - owen(x, y) - owen(y, x) - delta
+    return np.where((x == 0.0) & (y == 0.0), 0.25 + np.arcsin(rho) / (2.0 * np.pi), out)
+
+
+def bivariate_normal_upper(h, k, rho):
+    """P[U > h, V > k] for standard normal U, V with correlation ρ, elementwise.
+
+    Φ₂(−h, −k; ρ) by Owen's T function (:func:`_lower_orthant`), each quadrant reflected
+    onto the one where both arguments are <= 0, so that far tails keep their relative
+    accuracy: Φ₂(x, y; ρ) = Φ(x) − Φ₂(x, −y; −ρ) for x <= 0 < y (and symmetrically), and
+    1 − Φ(−x) − Φ(−y) + Φ₂(−x, −y; ρ) for x, y > 0. ρ = ±1 in closed form
+    (min(Q(h), Q(k)) and max(Q(h) + Q(k) − 1, 0), Q the upper tail).
+
+    Accuracy (against 40-digit quadrature): relative 1e-11 or better where h and k lie
+    in the same tail — the case of an upcrossing, both levels far above the means
+    (h = k = 9, ρ = 0.999: 2e-14) — and about 1e-17 absolute when one argument is
+    moderate and the other far out (h = −1, k = 8: a result of 6e-16 to 1 %), where
+    Owen's terms of size Φ(−1) cancel.
+
+    Raises
+    ------
+    ValueError
+        If ρ is outside [−1, 1] or any argument is NaN.
+    """
+    h, k, rho = np.broadcast_arrays(np.asarray(h, dtype=float), np.asarray(k, dtype=float),
+                                    np.asarray(rho, dtype=float))
+    if np.any(np.isnan(h)) or np.any(np.isnan(k)) or np.any(np.isnan(rho)):
+        raise ValueError("h, k and rho must not be NaN")
+    if np.any(np.abs(rho) > 1.0):
+        raise ValueError(f"rho must lie in [-1, 1], got values up to {float(np.max(np.abs(rho))):g} in size")
+    h_inf, k_inf = np.isinf(h), np.isinf(k)
+    h_in, k_in = h, k
+    h, k = np.where(h_inf, 0.0, h), np.where(k_inf, 0.0, k)  # placeholders (set below)
+    x, y = -h, -k
+    one = np.abs(rho) == 1.0
+    r = np.where(one, 0.0, rho)  # placeholder where ρ = ±1 (closed form below)
+    both_low = _lower_orthant(np.minimum(x, 0.0), np.minimum(y, 0.0), r)
+    x_low = ndtr(np.minimum(x, 0.0)) - _lower_orthant(np.minimum(x, 0.0), -np.maximum(y, 0.0), -r)
+    y_low = ndtr(np.minimum(y, 0.0)) - _lower_orthant(-np.maximum(x, 0.0), np.minimum(y, 0.0), -r)
+    both_high = (1.0 - ndtr(-np.maximum(x, 0.0)) - ndtr(-np.maximum(y, 0.0))
+                 + _lower_orthant(-np.maximum(x, 0.0), -np.maximum(y, 0.0), r))
+    out = np.where((x <= 0) & (y <= 0), both_low,
+                   np.where(x <= 0, x_low, np.where(y <= 0, y_low, both_high)))
+    qh, qk = ndtr(-h), ndtr(-k)
+    out = np.where(one & (rho > 0), np.minimum(qh, qk), out)
+    out = np.where(one & (rho < 0), np.maximum(qh + qk - 1.0, 0.0), out)
+    # infinite levels: P[U > −∞, V > k] = Q(k), P[U > +∞, …] = 0
+    out = np.where(h_inf & (h_in < 0), ndtr(-k_in), out)
+    out = np.where(k_inf & (k_in < 0), ndtr(-h_in), out)
+    out = np.where((h_inf & (h_in > 0)) | (k_inf & (k_in > 0)), 0.0, out)
+    return np.clip(out, 0.0, 1.0)
 
 
 @dataclass(frozen=True)

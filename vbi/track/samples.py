@@ -335,7 +335,11 @@ class IrregularitySamples:
         post = np.exp(1j * (0.5 * theta * m**2 + float(self.omega[0]) * dx * m))
         out = np.empty((n_s, n_points, x0.size), dtype=np.float64)
         per_sample = 16 * x0.size * L * 2  # the padded buffer and its transform
-        s_chunk = max(1, _CHUNK_BYTES * 8 // per_sample)
+        budget = _CHUNK_BYTES * 8  # 128 MiB of buffers in all, shared by the threads
+        # every sample is computed alone, so splitting the samples over threads (NumPy and
+        # the FFT release the GIL on these large arrays) gives the same bits for any count
+        parts = max(1, min(usable_cores(), n_s, budget // per_sample))
+        s_chunk = max(1, budget // (per_sample * parts))
 
         def run(s_begin: int, s_end: int) -> None:
             """Samples s_begin … s_end − 1, chunk by chunk, in a buffer of this call's own."""
@@ -353,9 +357,7 @@ class IrregularitySamples:
                 values = sfft.ifft(spectrum, axis=-1, overwrite_x=True)[..., :n_points]
                 out[s0:s1] = np.real(values * post).transpose(0, 2, 1)
 
-        # every sample is computed alone, so splitting the samples over threads (NumPy and
-        # the FFT release the GIL on these large arrays) gives the same bits for any count
-        parts = min(usable_cores(), -(-n_s // s_chunk))
+        parts = min(parts, -(-n_s // s_chunk))
         if parts > 1:
             from concurrent.futures import ThreadPoolExecutor
 

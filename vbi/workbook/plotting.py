@@ -549,7 +549,8 @@ def plot_contact_loss(study, ax=None, log: bool = True):
         ax.plot(v[~hit], hi[~hit], "v", color="#222222", mfc="none", ms=6,
                 label="no lift-off in N: 95 % upper bound")
     if log:  # room below the curves for the legend
-        low = min(np.min(gauss[gauss > 0], initial=1.0), floor)
+        shown = np.concatenate([gauss, poisson])
+        low = min(np.min(shown[shown > 0], initial=1.0), floor)
         ax.set_ylim(max(low / 50, 1e-12), 1.6)
         ax.legend(loc="lower right", fontsize=7.5)
     else:
