@@ -72,7 +72,53 @@ def modal_damping_matrix(M: np.ndarray, modes: ModalBasis) -> np.ndarray:
     return (MP * (2 * modes.zeta * modes.omega)) @ MP.T
 
 
-class Beam(Bridge):
+class FiniteElementBeam(Bridge):
+    """What :class:`Beam` and :class:`MultiSpanBeam` share: assembled Hermite matrices,
+    their damping matrix and the damped modal basis.
+
+    Subclasses provide ``_assembled`` (M, K), ``_damping_spec``, :attr:`rayleigh` and
+    ``_undamped_modes()`` → fresh (ω (rad/s, ascending), Φ (n_dof, n_modes)),
+    mass-normalised.
+    """
+
+    @property
+    def M(self) -> np.ndarray:
+        """(n_dof, n_dof) consistent mass matrix, kg (kg·m² for rotations)."""
+        return self._assembled[0]
+
+    @property
+    def K(self) -> np.ndarray:
+        """(n_dof, n_dof) stiffness matrix, N/m."""
+        return self._assembled[1]
+
+    @property
+    def C(self) -> np.ndarray:
+        """(n_dof, n_dof) damping matrix, N·s/m."""
+        if isinstance(self._damping_spec, ModalDamping):
+            return modal_damping_matrix(self.M, self.modes)
+        r = self.rayleigh
+        if r is None:
+            return np.zeros_like(self.M)
+        return r.alpha * self.M + r.beta * self.K
+
+    @cached_property
+    def modes(self) -> ModalBasis:
+        """All mass-normalised modes (``Φᵀ M Φ = I``), ascending in frequency, with the
+        damping ratios of the ``damping`` argument."""
+        omega, phi = self._undamped_modes()
+        spec = self._damping_spec
+        if isinstance(spec, ModalDamping):
+            zeta = spec.ratios(omega.size)
+        elif self.rayleigh is None:
+            zeta = np.zeros_like(omega)
+        else:
+            zeta = self.rayleigh.ratio(omega)
+        for a in (omega, zeta, phi):
+            a.setflags(write=False)
+        return ModalBasis(omega=omega, zeta=zeta, shapes=phi)
+
+
+class Beam(FiniteElementBeam):
     """Simply supported beam with ``n_elements`` Hermite elements.
 
     Parameters
@@ -128,16 +174,6 @@ class Beam(Bridge):
         M.setflags(write=False)
         return M, K
 
-    @property
-    def M(self) -> np.ndarray:
-        """(n_dof, n_dof) consistent mass matrix, kg (kg·m² for rotations)."""
-        return self._assembled[0]
-
-    @property
-    def K(self) -> np.ndarray:
-        """(n_dof, n_dof) stiffness matrix, N/m."""
-        return self._assembled[1]
-
     @cached_property
     def rayleigh(self) -> Rayleigh | None:
         """The Rayleigh coefficients in use, or None when undamped or modally damped."""
@@ -149,32 +185,10 @@ class Beam(Bridge):
         f = self.closed_form_frequencies(2)
         return Rayleigh.from_ratio(spec, f[0], f[1])
 
-    @property
-    def C(self) -> np.ndarray:
-        """(n_dof, n_dof) damping matrix, N·s/m."""
-        if isinstance(self._damping_spec, ModalDamping):
-            return modal_damping_matrix(self.M, self.modes)
-        r = self.rayleigh
-        if r is None:
-            return np.zeros_like(self.M)
-        return r.alpha * self.M + r.beta * self.K
-
     # ------------------------------------------------------------------ modes
-    @cached_property
-    def modes(self) -> ModalBasis:
-        """All mass-normalised modes, sorted by frequency."""
+    def _undamped_modes(self):
         lam, phi = sla.eigh(self.K, self.M)
-        omega = np.sqrt(np.clip(lam, 0.0, None))
-        spec = self._damping_spec
-        if isinstance(spec, ModalDamping):
-            zeta = spec.ratios(omega.size)
-        elif self.rayleigh is None:
-            zeta = np.zeros_like(omega)
-        else:
-            zeta = self.rayleigh.ratio(omega)
-        for a in (omega, zeta, phi):
-            a.setflags(write=False)
-        return ModalBasis(omega=omega, zeta=zeta, shapes=phi)
+        return np.sqrt(np.clip(lam, 0.0, None)), phi
 
     def closed_form_frequencies(self, n: int) -> np.ndarray:
         """First ``n`` exact frequencies ``f_j = j²π/(2L²) √(EI/ρA)``, Hz."""

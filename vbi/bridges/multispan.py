@@ -23,8 +23,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._validation import finite_array, integer_at_least, positive
-from .base import Bridge, ModalBasis, check_n_modes
-from .beam import Beam, assemble_hermite, hermite_element_matrices, hermite_shape_functions, modal_damping_matrix
+from .base import check_n_modes
+from .beam import (Beam, FiniteElementBeam, assemble_hermite, hermite_element_matrices,
+                   hermite_shape_functions)
 from .damping import ModalDamping, Rayleigh, damping_spec
 
 __all__ = ["MultiSpanBeam"]
@@ -45,7 +46,7 @@ def _per_span(name: str, value, n_spans: int, unit: str) -> np.ndarray:
     return arr
 
 
-class MultiSpanBeam(Bridge):
+class MultiSpanBeam(FiniteElementBeam):
     """Euler–Bernoulli beam over several spans (see the module docstring).
 
     Parameters
@@ -152,16 +153,6 @@ class MultiSpanBeam(Bridge):
         K.setflags(write=False)
         return M, K
 
-    @property
-    def M(self) -> np.ndarray:
-        """(n_dof, n_dof) consistent mass matrix, kg (kg·m² for rotations)."""
-        return self._assembled[0]
-
-    @property
-    def K(self) -> np.ndarray:
-        """(n_dof, n_dof) stiffness matrix, N/m."""
-        return self._assembled[1]
-
     @cached_property
     def _undamped(self):
         """Undamped modes: omega (rad/s, ascending), shapes (n_dof, n_modes), span of each."""
@@ -196,32 +187,10 @@ class MultiSpanBeam(Bridge):
         w2 = next((w for w in omega[1:] if w > w1 * (1 + 1e-6)), w1)
         return Rayleigh.from_ratio(spec, w1 / (2 * np.pi), w2 / (2 * np.pi))
 
-    @property
-    def C(self) -> np.ndarray:
-        """(n_dof, n_dof) damping matrix, N·s/m."""
-        if isinstance(self._damping_spec, ModalDamping):
-            return modal_damping_matrix(self.M, self.modes)
-        r = self.rayleigh
-        if r is None:
-            return np.zeros_like(self.M)
-        return r.alpha * self.M + r.beta * self.K
-
     # ------------------------------------------------------------------ modes
-    @cached_property
-    def modes(self) -> ModalBasis:
-        """All mass-normalised modes (``Φᵀ M Φ = I``), ascending in frequency."""
+    def _undamped_modes(self):
         omega, phi, _ = self._undamped
-        omega, phi = omega.copy(), phi.copy()
-        spec = self._damping_spec
-        if isinstance(spec, ModalDamping):
-            zeta = spec.ratios(omega.size)
-        elif self.rayleigh is None:
-            zeta = np.zeros_like(omega)
-        else:
-            zeta = self.rayleigh.ratio(omega)
-        for a in (omega, zeta, phi):
-            a.setflags(write=False)
-        return ModalBasis(omega=omega, zeta=zeta, shapes=phi)
+        return omega.copy(), phi.copy()
 
     @property
     def mode_spans(self) -> np.ndarray | None:
