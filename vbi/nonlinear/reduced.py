@@ -274,9 +274,10 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
     pass_size = max(batch_size, reduced.samples_per_pass())
     batches, max_iters, b = [], 0, 0
     while b < len(sizes):
-        group = [b]
-        while group[-1] + 1 < len(sizes) and sum(sizes[i] for i in group) + sizes[group[-1] + 1] <= pass_size:
-            group.append(group[-1] + 1)
+        end, total = b + 1, sizes[b]
+        while end < len(sizes) and total + sizes[end] <= pass_size:
+            total, end = total + sizes[end], end + 1
+        group = range(b, end)
         drawn = [batch_irregularity(problem, irregularity, seeds[i], sizes[i]) for i in group]
         try:
             res = reduced.simulate(np.concatenate([r for r, _ in drawn]), tol, max_iterations)
@@ -290,7 +291,7 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, n_samples: int = 10
             start_row += sizes[i]
             part = {name: res[name][rows] for name in names}
             batches.append(batch_sums(i, part, names, keep_samples, n_frequencies=n_frequencies))
-        b = group[-1] + 1
+        b = end
     mean, std = combine_batches(batches)
     return Statistics(
         t=problem.t, mean=mean, std=std, method="reduced_monte_carlo", n_samples=n_samples,

@@ -237,14 +237,11 @@ class Statistics:
         with np.errstate(divide="ignore", invalid="ignore"):
             rho = np.clip(c / (s0 * s1), -1.0, 1.0)
             b0, b1 = (level - m0) / s0, (level - m1) / s1
-            # ρ = ±1 to rounding (a step much shorter than the correlation time): the
-            # orthant of two equal (or opposite) variables
-            degenerate = np.abs(rho) > 1.0 - 1e-14
-            safe = np.where(degenerate | ~both_random, 0.0, rho)
-            joint = bivariate_normal_upper(np.where(both_random, b0, 0.0),
-                                           np.where(both_random, b1, 0.0), safe)
-            joint = np.where(degenerate & (rho > 0), np.minimum(p_above[:-1], p_above[1:]), joint)
-            joint = np.where(degenerate & (rho < 0), np.maximum(p_above[:-1] + p_above[1:] - 1.0, 0.0), joint)
+            # ρ = ±1 to rounding (a step much shorter than the correlation time) is taken
+            # as ±1: the orthant of two equal (or opposite) variables, in closed form
+            rho = np.where(np.abs(rho) > 1.0 - 1e-14, np.sign(rho), rho)
+            joint = bivariate_normal_upper(np.where(both_random, b0, 0.0), np.where(both_random, b1, 0.0),
+                                           np.where(both_random, rho, 0.0))
         # a deterministic X(t_{j−1}) or X(t_j): the joint probability is a product
         joint = np.where(both_random, joint, p_above[:-1] * p_above[1:])
         rate = np.empty_like(p_above)
