@@ -152,6 +152,7 @@ def _run(code: str) -> dict:
     namespace = {"__name__": "__docs__"}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", vbi.ResolutionWarning)
+        warnings.simplefilter("error", DeprecationWarning)  # the docs teach today's spellings only
         exec(compile(code, "<docs>", "exec"), namespace)  # noqa: S102 - the documentation's own code
     return namespace
 

@@ -12,10 +12,19 @@
 * :func:`check_speeds` (6.4.6.2): the speeds of a check;
 * :func:`train_signature`, :func:`lir_acceleration`, :func:`der_acceleration`: the
   ERRI D214 dynamic signature of a train and two estimates of the resonant acceleration;
+* :func:`lm71_midspan_effects`, :func:`static_midspan_effects`, :func:`phi_irregularity`
+  (Annex C's φ″): the comparison of 6.4.6.5(3) with Φ × α × LM71;
 * :func:`dynamic_check`: the whole check as an ``xarray.Dataset``, :func:`check_summary`.
 """
 
 from .check import check_summary, dynamic_check, hslm_trains
+from .design_effect import (
+    CLASSIFICATION_FACTORS,
+    MidspanEffects,
+    lm71_midspan_effects,
+    phi_irregularity,
+    static_midspan_effects,
+)
 from .dynamic_factor import (
     DETERMINANT_LENGTH_CASES,
     TRACK_MAINTENANCE,
@@ -66,6 +75,11 @@ __all__ = [
     "span_factor",
     "lir_acceleration",
     "der_acceleration",
+    "lm71_midspan_effects",
+    "static_midspan_effects",
+    "phi_irregularity",
+    "MidspanEffects",
+    "CLASSIFICATION_FACTORS",
     "dynamic_check",
     "check_summary",
     "hslm_trains",

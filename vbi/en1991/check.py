@@ -37,6 +37,7 @@ import numpy as np
 
 from .._parallel import TaskError, check_client, require_studies, run_tasks
 from .._validation import finite_array, integer_at_least, nonnegative, positive
+from .design_effect import lm71_midspan_effects, phi_irregularity, static_midspan_effects
 from .dynamic_factor import TRACK_MAINTENANCE, determinant_length, phi
 from .flowchart import dynamic_analysis_required
 from .limits import deck_acceleration_limit, frequency_cutoff
@@ -199,6 +200,7 @@ def dynamic_check(
     interaction_dt: float | None = None,
     contact_stiffness: float | None = None,
     taper: float = 20.0,
+    alpha: float = 1.0,
     progress: bool = False,
 ):
     """The EN 1991-2 dynamic check of a simply supported span (see the module docstring).
@@ -251,6 +253,9 @@ def dynamic_check(
         Wheel–rail contact spring, N/m per wheelset; default the paper's 2.0e9 N/m.
     taper : float
         m of travel over which the irregularity ramps in (irregularity runs only).
+    alpha : float
+        Classification factor α of Load Model 71 (EN 1991-2 6.3.2(3)) for the comparison
+        of 6.4.6.5(3) (:mod:`vbi.en1991.design_effect`).
     progress : bool
         Show progress bars.
 
@@ -262,9 +267,14 @@ def dynamic_check(
         ``deflection_location`` (m), ``phi_dyn`` (φ′dyn = max|y_dyn|/max|y_stat| − 1 at
         the point of the largest deflection), ``peak_after_exit``; with interaction the
         ``*_no_added_damping`` and ``*_interaction`` variables, with an irregularity
-        ``deck_acceleration_max_irregular`` and ``deck_acceleration_std_max``. Attributes:
-        limits, damping, modes and cut-off, Φ, the governing train and speed, and
-        ``*_check`` = "pass" / "fail".
+        ``deck_acceleration_max_irregular`` and ``deck_acceleration_std_max``. Per train
+        (6.4.6.5(3)): ``static_midspan_moment`` and ``static_midspan_deflection`` (exact
+        static maxima), ``design_factor`` = 1 + max φ′dyn + φ″/2 (φ″ for standard
+        maintenance) and ``design_moment_ratio`` = design_factor × static moment / (Φ α
+        LM71 moment). Attributes: limits, damping, modes and cut-off, Φ, φ″, the LM71
+        effects, the governing train and speed, ``design_effect_governing`` ("LM71" or the
+        train whose dynamic effect exceeds Φ × α × LM71), and ``*_check`` = "pass" /
+        "fail".
 
     Raises
     ------
@@ -300,6 +310,7 @@ def dynamic_check(
         )
     n_points = integer_at_least("n_points", n_points, 1)
     taper = nonnegative("taper", taper, "m")
+    lm71 = lm71_midspan_effects(bridge.length, bridge.EI, alpha)  # validates alpha (6.3.2(3))
     client = check_client(client)
     items = _trains(trains)
     L = bridge.length
@@ -492,6 +503,33 @@ def dynamic_check(
     phi_max = float(np.nanmax(data["phi_dyn"][1]))
     L_phi = determinant_length("simply_supported", span=L)
     Phi = phi(L_phi, maintenance)
+    # 6.4.6.5(3): (1 + φ′dyn + φ″/2) × the train's static effect against Φ × α × LM71
+    phi_pp = phi_irregularity(L_phi, float(f_closed[0]), v_max)
+    irregularity_part = phi_pp / 2 if maintenance == "careful" else phi_pp
+    static = [static_midspan_effects(t, L, bridge.EI) for _, t in items]
+    factor = 1.0 + np.nanmax(data["phi_dyn"][1], axis=1) + irregularity_part
+    ratio = factor * np.array([s.moment for s in static]) / (Phi * lm71.moment)
+    data["static_midspan_moment"] = (
+        ("train",),
+        np.array([s.moment for s in static]),
+        {"units": "N m", "long_name": "largest static mid-span bending moment of the train"},
+    )
+    data["static_midspan_deflection"] = (
+        ("train",),
+        np.array([s.deflection for s in static]),
+        {"units": "m", "long_name": "largest static mid-span deflection of the train"},
+    )
+    data["design_factor"] = (
+        ("train",),
+        factor,
+        {"units": "1", "long_name": "1 + max phi'dyn + phi''/2 (EN 1991-2 6.4.6.5(3))"},
+    )
+    data["design_moment_ratio"] = (
+        ("train",),
+        ratio,
+        {"units": "1", "long_name": "design_factor x static moment / (Phi x alpha x LM71 moment)"},
+    )
+    worst = int(np.nanargmax(ratio))
     decision = (
         dynamic_analysis_required(v_max, L, float(f_closed[0]))
         if 4.0 <= L <= 100.0 or v_max > 200 / 3.6
@@ -529,6 +567,12 @@ def dynamic_check(
         "deck_acceleration_check": "pass" if acc[gi, gj] <= limit else "fail",
         "phi_dyn_max": phi_max,
         "phi_dyn_check": "pass" if 1.0 + phi_max <= Phi else "fail",
+        "phi_irregularity": phi_pp,
+        "lm71_alpha": float(alpha),
+        "lm71_midspan_moment": lm71.moment,
+        "lm71_midspan_deflection": lm71.deflection,
+        "design_moment_ratio_max": float(ratio[worst]),
+        "design_effect_governing": names[worst] if ratio[worst] > 1.0 else "LM71",
         "peaks_after_exit": int(np.sum(data["peak_after_exit"][1])),
         "figure_6_9": decision.reason if decision is not None else "span outside Figure 6.10",
         "elapsed_moving_forces": mf_time,
@@ -600,4 +644,12 @@ def check_summary(ds) -> str:
         f"{at['deck_acceleration_max']:.3f} m/s²: {at['deck_acceleration_check'].upper()}; "
         f"max φ′dyn = {at['phi_dyn_max']:.3f}: {at['phi_dyn_check'].upper()}"
     )
+    if "design_moment_ratio_max" in at:
+        rows.append(
+            f"6.4.6.5(3): φ″ = {at['phi_irregularity']:.4f}; largest (1 + φ′dyn + φ″/2) M_train / "
+            f"(Φ α M_LM71) = {at['design_moment_ratio_max']:.3f} (α = {at['lm71_alpha']:g}, "
+            f"M_LM71 = {at['lm71_midspan_moment'] / 1e6:.3f} MN·m): the design moment comes from "
+            + ("Φ × α × LM71" if at["design_effect_governing"] == "LM71"
+               else f"the dynamic effect of {at['design_effect_governing']}")
+        )
     return "\n".join(rows)

@@ -48,6 +48,8 @@ def add_parser(sub) -> None:
     )
     p.add_argument("--cars", type=int, default=8, help="cars of --train (default 8)")
     p.add_argument("--relative-step", type=float, default=0.0025, help="speed step dv/v (default 0.0025)")
+    p.add_argument("--alpha", type=float, default=1.0,
+                   help="LM71 classification factor alpha, EN 1991-2 6.3.2(3) (default 1.0)")
     p.add_argument("--out", help="netCDF file to write (e.g. check.nc)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing --out")
     p.add_argument("--workers", type=int, help="run on a local Dask cluster with this many worker processes")
@@ -100,6 +102,7 @@ def run(args, parser) -> int:
             deck=args.deck,
             added_damping=not args.no_added_damping,
             material=args.material,
+            alpha=args.alpha,
             client=client,
         )
         elapsed = time.perf_counter() - start
