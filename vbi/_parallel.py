@@ -27,7 +27,8 @@ import uuid
 from collections.abc import Callable, Iterator, Sequence
 
 from threadpoolctl import threadpool_limits
-from tqdm.auto import tqdm
+
+from ._progress import tqdm
 
 __all__ = ["STUDIES_EXTRA", "require_studies", "check_client", "TaskError", "run_tasks", "local_cluster"]
 

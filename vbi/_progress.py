@@ -10,9 +10,26 @@ from __future__ import annotations
 
 import sys
 
-from tqdm.auto import tqdm
+__all__ = ["show_progress", "progress_bar", "format_bytes", "tqdm"]
 
-__all__ = ["show_progress", "progress_bar", "format_bytes"]
+
+def tqdm(*args, **kwargs):
+    """``tqdm.auto.tqdm(*args, **kwargs)``, imported on first use (it costs a tenth of
+    ``import vbi``).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Those of ``tqdm.auto.tqdm``.
+
+    Returns
+    -------
+    tqdm.auto.tqdm
+        The bar.
+    """
+    from tqdm.auto import tqdm as bar
+
+    return bar(*args, **kwargs)
 
 
 def show_progress(progress: bool | None) -> bool:

@@ -42,10 +42,12 @@ import math
 import numpy as np
 from numpy.polynomial.hermite_e import hermegauss
 from numpy.polynomial.legendre import leggauss
-from scipy.special import gamma as gamma_function
 
+from .._lazy import LazyModule
 from .._validation import choice, finite_array, integer_at_least
 from .bouc_wen import BoucWen
+
+special = LazyModule("scipy.special")  # imported on first use: import vbi stays light
 
 __all__ = ["gaussian_linearization", "linearize", "LINEARIZATION_METHODS"]
 
@@ -114,7 +116,7 @@ def _polar(bw: BoucWen, cov, nodes: int):
     z = s_z[..., None, None] * (rho_ * c + np.sqrt(1.0 - rho_**2) * s)
     d_z1, d_v1 = bw.rate_partials(z, v)  # at r = 1
     d_z0, d_v0 = bw.rate_partials(0.0, 0.0)  # at r = 0: the constant parts
-    mr = 2.0 ** (bw.n / 2.0) * gamma_function(1.0 + bw.n / 2.0)  # E[r^n], r Rayleigh
+    mr = 2.0 ** (bw.n / 2.0) * special.gamma(1.0 + bw.n / 2.0)  # E[r^n], r Rayleigh
     k_eq = d_z0 + mr * np.sum(weight * (d_z1 - d_z0), axis=(-2, -1))
     c_eq = d_v0 + mr * np.sum(weight * (d_v1 - d_v0), axis=(-2, -1))
     return c_eq, k_eq

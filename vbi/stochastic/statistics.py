@@ -6,12 +6,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.special import erfc, ndtr, owens_t
 
 from .._display import html_table, name_list, value_range
+from .._lazy import LazyModule
 from ..solvers.labelled import labelled_dataset
 from ..solvers.outputs import output_attributes
 from ..solvers.plot import plot_band
+
+special = LazyModule("scipy.special")  # imported on first use: import vbi stays light
 
 __all__ = ["Statistics", "FirstPassage", "bivariate_normal_upper"]
 
@@ -28,7 +30,7 @@ def squared_units(units: str) -> str:
 
 def _upper_tail(x):
     """P[U > x] for a standard normal U."""
-    return 0.5 * erfc(x / np.sqrt(2.0))
+    return 0.5 * special.erfc(x / np.sqrt(2.0))
 
 
 def _lower_orthant(x, y, rho):
@@ -46,10 +48,10 @@ def _lower_orthant(x, y, rho):
         num = v - rho * u
         with np.errstate(divide="ignore", invalid="ignore"):
             a = num / (u * c)
-        return np.where(u == 0.0, 0.25 * np.sign(num), owens_t(u, np.where(u == 0.0, 0.0, a)))
+        return np.where(u == 0.0, 0.25 * np.sign(num), special.owens_t(u, np.where(u == 0.0, 0.0, a)))
 
     delta = np.where((x * y < 0) | ((x * y == 0) & (x + y < 0)), 0.5, 0.0)
-    out = 0.5 * ndtr(x) + 0.5 * ndtr(y) - owen(x, y) - owen(y, x) - delta
+    out = 0.5 * special.ndtr(x) + 0.5 * special.ndtr(y) - owen(x, y) - owen(y, x) - delta
     return np.where((x == 0.0) & (y == 0.0), 0.25 + np.arcsin(rho) / (2.0 * np.pi), out)
 
 
@@ -86,18 +88,18 @@ def bivariate_normal_upper(h, k, rho):
     one = np.abs(rho) == 1.0
     r = np.where(one, 0.0, rho)  # placeholder where ρ = ±1 (closed form below)
     both_low = _lower_orthant(np.minimum(x, 0.0), np.minimum(y, 0.0), r)
-    x_low = ndtr(np.minimum(x, 0.0)) - _lower_orthant(np.minimum(x, 0.0), -np.maximum(y, 0.0), -r)
-    y_low = ndtr(np.minimum(y, 0.0)) - _lower_orthant(-np.maximum(x, 0.0), np.minimum(y, 0.0), -r)
-    both_high = (1.0 - ndtr(-np.maximum(x, 0.0)) - ndtr(-np.maximum(y, 0.0))
+    x_low = special.ndtr(np.minimum(x, 0.0)) - _lower_orthant(np.minimum(x, 0.0), -np.maximum(y, 0.0), -r)
+    y_low = special.ndtr(np.minimum(y, 0.0)) - _lower_orthant(-np.maximum(x, 0.0), np.minimum(y, 0.0), -r)
+    both_high = (1.0 - special.ndtr(-np.maximum(x, 0.0)) - special.ndtr(-np.maximum(y, 0.0))
                  + _lower_orthant(-np.maximum(x, 0.0), -np.maximum(y, 0.0), r))
     out = np.where((x <= 0) & (y <= 0), both_low,
                    np.where(x <= 0, x_low, np.where(y <= 0, y_low, both_high)))
-    qh, qk = ndtr(-h), ndtr(-k)
+    qh, qk = special.ndtr(-h), special.ndtr(-k)
     out = np.where(one & (rho > 0), np.minimum(qh, qk), out)
     out = np.where(one & (rho < 0), np.maximum(qh + qk - 1.0, 0.0), out)
     # infinite levels: P[U > −∞, V > k] = Q(k), P[U > +∞, …] = 0
-    out = np.where(h_inf & (h_in < 0), ndtr(-k_in), out)
-    out = np.where(k_inf & (k_in < 0), ndtr(-h_in), out)
+    out = np.where(h_inf & (h_in < 0), special.ndtr(-k_in), out)
+    out = np.where(k_inf & (k_in < 0), special.ndtr(-h_in), out)
     out = np.where((h_inf & (h_in > 0)) | (k_inf & (k_in > 0)), 0.0, out)
     return np.clip(out, 0.0, 1.0)
 
@@ -369,7 +371,7 @@ class Statistics:
             raise ValueError(f"level must be a finite number, got {level!r}")
         mu, sd = np.asarray(self.mean[name]), np.asarray(self.std[name])
         with np.errstate(divide="ignore", invalid="ignore"):
-            p = 0.5 * erfc((level - mu) / (sd * np.sqrt(2.0)))
+            p = 0.5 * special.erfc((level - mu) / (sd * np.sqrt(2.0)))
         return np.where(sd > 0, p, (mu > level).astype(float))
 
     def upcrossings(self, name: str, level: float) -> np.ndarray:

@@ -11,8 +11,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 import numpy as np
-from tqdm.auto import tqdm
 
+from .._progress import tqdm
 from .._validation import integer_at_least
 from ..parameters import PAPER, VEHICLE_PARAMETER_NAMES
 from ..solvers.coupled import SimulationResult, simulate

@@ -12,7 +12,10 @@ import math
 import numpy as np
 from numpy.polynomial.legendre import leggauss
 from numpy.typing import NDArray
-from scipy import special
+
+from .._lazy import LazyModule
+
+special = LazyModule("scipy.special")  # imported on first use: import vbi stays light
 
 __all__ = ["GL_NODES", "GL_OSCILLATION", "GL_SINGULARITY", "TABLE_STEP", "STENCIL", "STENCIL_DENOMINATORS",
            "INTERPOLATION_BOUND", "CORRELATION_RTOL", "CHUNK_ELEMENTS", "leggauss_nodes", "cos_sum",
