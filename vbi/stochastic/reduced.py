@@ -1,9 +1,8 @@
 """Explicit dimension-reduced Monte Carlo of a nonlinear crossing.
 
-The linear part of the coupled system stays explicit: ETDM's map (:class:`vbi.ExplicitMap`,
-Eqs. 45–46, built on the linear vehicle K_lin of (NV1) and the linear contact springs)
-gives the response to the irregularity, and the same discrete system gives the response
-to a few local *pseudo-forces* p_j at each step t_j:
+The linear part of the coupled system (the vehicle with its linear stiffness K_lin of
+(NV1), the bridge modes and the linear contact springs k) stays explicit; what is
+nonlinear enters as a few local *pseudo-forces* p_j at each step t_j:
 
 * h_e = (1 − α_e)·k_e·z_e, the hysteretic part of each Bouc–Wen element (E of them),
   acting on the vehicle as −a_e·h_e;
@@ -12,24 +11,34 @@ to a few local *pseudo-forces* p_j at each step t_j:
   compatibility condition of the README (ETDM signs) it enters exactly like an extra
   irregularity c/k.
 
-With A = D⁻¹ of Eq. 45 and the causal block-Toeplitz impulse-response matrices of the
-vehicle (V_Δ,F: element deflections per unit contact force; V_Δ,h, V_w,h: deflections and
-wheel displacements per unit load a_e):
+The local kinematic variables s = (Δ, δ) are linear in the irregularity and the
+pseudo-forces,
 
-    F = A r + B + A (c/k + V_w,h h),      Δ = V_Δ,F F − V_Δ,h h,      δ = (F − c)/k,     (RD1)
+    s = s_r + 𝒦 p,                                                                     (RD1)
 
-so the local kinematic variables s = (Δ, δ) are s = s_r + 𝒦 p with 𝒦 block lower
-triangular (n·m × n·m, m = E [+ n_axles]). Each sample then solves, step by step, only the
-m-dimensional nonlinear system
+with 𝒦 (n·m × n·m, m = E [+ n_axles]) block lower triangular (causality), so each sample
+solves, step by step, only the m-dimensional nonlinear system
 
     p_j = 𝒩(s_j),   s_j = s_r,j + Σ_{p<j} 𝒦_{jp} p_p + 𝒦_{jj} p_j,                       (RD2)
 
 𝒩 = (Bouc–Wen flow, contact correction), by the same Newton iteration and residual
 scaling as the brute-force crossing (:mod:`vbi.solvers.crossing`), whose residual it
-is: R_c = c − (F_law(δ) − kδ) = F − F_law(δ). All responses are then linear in (r, p):
-one matrix product per output for the whole batch. It is the same discrete system as the
-brute-force Newton crossing, so the two agree sample by sample to the Newton tolerance;
-it needs the dense explicit map (memory ~ (n·n_axles)² + (n·m)² numbers).
+is: R_c = c − (F_law(δ) − kδ) = F − F_law(δ).
+
+The columns of 𝒦 are the linear part's responses to unit pseudo-forces, and that is how
+they are built (:meth:`ReducedCrossing.maps`, :func:`vbi.solvers.local_forces.unit_pseudo_force_responses`):
+by marching unit pseudo-forces with the direct solver, one batch column per (step,
+pseudo-force), never an N × N matrix. The recursion (RD2) needs them only through
+``s_r,j + Σ_{p<j} 𝒦_{jp} p_p`` and 𝒦_{jj}: the first is exactly what the direct solver
+predicts at t_j for the sample's own irregularity and pseudo-forces up to t_{j−1} (that
+is the definition of the marched columns), and 𝒦_{jj} (m × m) has a closed form per step
+(:class:`~vbi.solvers.local_forces.LocalForceMarch`, (LF1)). So :meth:`ReducedCrossing.simulate`
+marches each batch once — predict, solve the m-dimensional (RD2) by Newton, finish the
+step — at O(n) work and memory per sample, instead of the O(n²) history products with a
+dense 𝒦 and the O((n·n_axles)²) explicit map of earlier releases. It is the same discrete
+system as the brute-force Newton crossing, so the two agree sample by sample to the
+Newton tolerance; the gain is the smaller Newton system (m = E unknowns per sample
+instead of E + n_axles with the linear contact spring).
 """
 
 from __future__ import annotations
@@ -38,18 +47,21 @@ import time
 from collections.abc import Iterable
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from .._deprecation import legacy_call
 from .._progress import format_bytes, progress_bar, show_progress
 from .._validation import integer_at_least, positive
 from ..solvers.crossing import CrossingModel
+from ..solvers.excitation import evaluate_profile
+from ..solvers.local_forces import LocalForceMarch, UnitResponses, unit_pseudo_force_responses
 from ..solvers.newton import NewtonConvergenceError, newton, raise_not_converged
 from ..solvers.outputs import parse_outputs
 from ..solvers.problem import Problem
+from ..solvers.taps import OutputTaps
 from ..track.registry import as_spectrum
 from ..track.spectra import band_max
-from .dense import ExplicitMap, block_toeplitz, impulse_responses
-from .memory import available_memory, etdm_memory_estimate
+from .memory import available_memory
 from .montecarlo import batch_irregularity, batch_seeds, batch_sums, combine_batches
 from .statistics import Statistics
 
@@ -68,84 +80,79 @@ class ReducedCrossing:
     Parameters
     ----------
     problem : Problem
-        A nonlinear (or linear) problem.
+        A nonlinear (or linear) problem with wheels, zero start, no track, no tyre damping.
     outputs : iterable of str, optional
         Response names (:mod:`vbi.solvers.outputs`).
     max_memory : float, optional
-        Bytes allowed (default 70 % of the available memory); a larger problem is
-        refused with a ValueError.
+        Bytes allowed for :meth:`maps` (default 70 % of the available memory); larger
+        maps are refused with a ValueError.
 
     Raises
     ------
     ValueError
-        If ``problem`` is not a Problem, ``max_memory`` is not > 0, or the reduced crossing
-        would need more memory than allowed.
+        If ``problem`` is not a Problem, is a problem of moving loads or has tyre damping,
+        an output is unknown, or ``max_memory`` is not > 0.
+    NotImplementedError
+        For a problem with a track or with ``start="static"``.
     """
 
     def __init__(self, problem: Problem, outputs: Iterable[str] | None = None,
                  max_memory: float | None = None):
         if not isinstance(problem, Problem):
             raise ValueError(f"problem must be a vbi.Problem, got {type(problem).__name__}")
+        self.max_memory = (0.7 * available_memory() if max_memory is None
+                           else positive("max_memory", max_memory, "bytes"))
         specs = parse_outputs(problem, outputs)
         model = CrossingModel(problem)
-        n, na, E = problem.n_steps, model.n_axles, model.n_elements
-        nonlinear_contact = not model.contact.is_linear
-        m = E + (na if nonlinear_contact else 0)
-        N = n * na
-        need = etdm_memory_estimate(problem, len(specs)) + 8 * (3 * (n * m) ** 2 + 3 * N * n * m
-                                                                  + (N * N if nonlinear_contact else 0))
-        limit = (0.7 * available_memory() if max_memory is None
-                 else positive("max_memory", max_memory, "bytes"))
-        if need > limit:
-            raise ValueError(f"the reduced crossing needs about {need / 2**30:.1f} GiB for this problem "
-                             f"(n = {n} steps, {m} pseudo-forces per step), more than the "
-                             f"{limit / 2**30:.1f} GiB allowed; use a larger dt or raise max_memory")
+        self.march = LocalForceMarch(problem, model)
         self.problem, self.specs, self.model = problem, specs, model
-        self.n_steps, self.n_axles, self.n_elements, self.m = n, na, E, m
-        self.nonlinear_contact = nonlinear_contact
-        emap = ExplicitMap(problem, specs)
-        self.emap = emap
-        k = problem.axle_stiffness
-        kinv = np.tile(1.0 / k, n)  # (N,), rows (j, axle)
-        # vehicle impulse responses to unit loads a_e at t_1: (lag, e, dof) for y, ẏ, ÿ
-        self._hvh = impulse_responses(problem.vehicle_integrator, model.Ah.T, n) if E else None
-        Bd = model.Bd
-        if E:
-            Vwh = self._hvh[0][:, :, model.wheel].transpose(0, 2, 1)  # (lag, axle, e)
-            VDh = np.einsum("ed,kfd->kef", Bd, self._hvh[0])  # (lag, e, f)
-            VDF = np.einsum("ed,kbd->keb", Bd, emap._hv[0])  # (lag, e, axle)
-            self.M_DF = block_toeplitz(VDF)  # (nE, N)
-            self.K_Fh = emap.forces_from_rhs(block_toeplitz(Vwh))  # (N, nE)
-            K_Dh = self.M_DF @ self.K_Fh - block_toeplitz(VDh)  # (nE, nE)
-        else:
-            self.M_DF = np.zeros((0, N))
-            self.K_Fh = np.zeros((N, 0))
-            K_Dh = np.zeros((0, 0))
-        K4 = np.zeros((n, m, n, m))
-        K4[:, :E, :, :E] = K_Dh.reshape(n, E, n, E)
-        if nonlinear_contact:
-            self.K_Fc = emap.forces_from_rhs(np.diag(kinv))  # (N, N): F per unit c
-            K4[:, :E, :, E:] = (self.M_DF @ self.K_Fc).reshape(n, E, n, na)
-            K4[:, E:, :, :E] = (self.K_Fh * kinv[:, None]).reshape(n, na, n, E)
-            K4[:, E:, :, E:] = ((self.K_Fc - np.eye(N)) * kinv[:, None]).reshape(n, na, n, na)
-        else:
-            self.K_Fc = np.zeros((N, 0))
-        # per step j: the rows of s_j, transposed, so that s_j += P[:, :j·m] @ KT[j][:j·m]
-        self._KT = np.ascontiguousarray(K4.reshape(n, m, n * m).transpose(0, 2, 1))
-        self._kinv = kinv.reshape(n, na)
-        self._vehicle_h_rows = {}
-        #: steps per block of the history products (memory traffic ÷ block, same arithmetic)
-        self.block = 32
+        self.n_steps, self.n_axles, self.n_elements = problem.n_steps, model.n_axles, model.n_elements
+        self.m = self.march.m
+        self.nonlinear_contact = self.march.nonlinear_contact
+        self._taps = OutputTaps(problem, specs)
+
+    # ------------------------------------------------------------------ the maps
+    def maps(self, forces: bool = False) -> UnitResponses:
+        """The reduced maps 𝒦 (and ∂F/∂p) of (RD1), by marching unit pseudo-forces.
+
+        Not needed by :meth:`simulate` (which marches each sample instead); for inspection
+        and for checking the reduction against the explicit map.
+
+        Parameters
+        ----------
+        forces : bool
+            Also the contact forces' responses ``(n, n_axles, n, m)``.
+
+        Returns
+        -------
+        UnitResponses
+            ``K`` (n, m, n, m): ∂s(t_j)/∂p(t_p) at ``K[j − 1, :, p − 1, :]``, s = (Δ, δ) in m
+            per N; ``F`` in N per N, or None.
+
+        Raises
+        ------
+        ValueError
+            If the maps would need more than ``max_memory`` bytes.
+        """
+        nm = self.n_steps * self.m
+        need = 8 * nm * (nm + (self.n_steps * self.n_axles if forces else 0)) + 16 * nm * (
+            self.problem.vehicle.n_dof + self.problem.n_modes)
+        if need > self.max_memory:
+            raise ValueError(f"the reduced maps need about {need / 2**30:.1f} GiB for this problem "
+                             f"(n = {self.n_steps} steps, {self.m} pseudo-forces per step), more than "
+                             f"max_memory = {self.max_memory / 2**30:.1f} GiB")
+        return unit_pseudo_force_responses(self.march, forces)
 
     # ------------------------------------------------------------------ one batch
     def simulate(self, profile, tol: float = 1e-10, max_iterations: int = 50) -> ReducedResult:
-        """Histories of every output for a batch of irregularities (see :meth:`vbi.ExplicitMap.forces`).
+        """Histories of every output for a batch of irregularities.
 
         Parameters
         ----------
         profile : callable or array_like
             A callable r(x) (e.g. :class:`vbi.IrregularitySamples`) or values at the
-            contact points ``(S, n + 1, n_axles)``, m.
+            contact points ``(S, n + 1, n_axles)`` (or ``(S, n, n_axles)`` at t_1 … t_n), m;
+            the taper window is applied as in :func:`vbi.simulate`.
         tol : float
             Newton's scaled residual tolerance, as for ``vbi.simulate(..., solver="newton")``.
         max_iterations : int
@@ -159,101 +166,83 @@ class ReducedCrossing:
         Raises
         ------
         ValueError
-            If ``tol`` is not > 0 or ``max_iterations`` < 1.
+            If ``tol`` is not > 0, ``max_iterations`` < 1 or ``profile`` has the wrong shape.
         NewtonConvergenceError
             If Newton's method does not converge at some step.
         """
         tol = positive("tol", tol)
         max_iterations = integer_at_least("max_iterations", max_iterations, 1)
-        problem, model, emap = self.problem, self.model, self.emap
+        problem, model, march = self.problem, self.model, self.march
         n, na, E, m = self.n_steps, self.n_axles, self.n_elements, self.m
-        r = emap._contact_values(profile)
+        if (not callable(profile) and profile is not None and np.ndim(profile) >= 2
+                and np.shape(profile)[-2:] == (n, na)):  # values at t_1 … t_n: r(t_0) never enters
+            values = np.asarray(profile, dtype=float)
+            profile = np.concatenate([np.zeros(values.shape[:-2] + (1, na)), values], axis=-2)
+        r = evaluate_profile(problem, profile)
         if r.ndim == 2:
             r = r[None]
         S = r.shape[0]
-        F_r = emap.forces_from_rhs(r) + emap.B  # (S, n, na)
-        s_r = np.zeros((S, n, m))
-        if E:
-            s_r[:, :, :E] = (F_r.reshape(S, -1) @ self.M_DF.T).reshape(S, n, E)
-        if self.nonlinear_contact:
-            s_r[:, :, E:] = F_r * self._kinv
-        P = np.zeros((S, n * m))
-        z_prev, D_prev = np.zeros((S, E)), np.zeros((S, E))
+        store = {s.name: np.zeros((S, n + 1, na) if s.kind in ("contact", "unloading") else (S, n + 1))
+                 for s in self.specs}
         Dh, zh = np.zeros((S, n + 1, E)), np.zeros((S, n + 1, E))
         iters = np.zeros(n + 1, dtype=int)
         scale = model.scale if self.nonlinear_contact else model.scale[:E]
         law, contact = model.law, model.contact
         eye = np.eye(m)
+        st = model.initial_state(S)
+        taps = self._taps
+
+        def record(j):
+            for name, value in taps(st.veh, st.bri, st.F).items():
+                store[name][:, j] = value
+
+        record(0)
         p = np.zeros((S, m))
-        block = self.block
-        for j in range(n):
-            KT = self._KT[j]
-            j0 = j - j % block
-            if j == j0:  # history of the earlier blocks for the whole block, one product
-                width = min(block, n - j0)
-                if j0:
-                    Kb = self._KT[j0:j0 + width, : j0 * m].transpose(1, 0, 2).reshape(j0 * m, width * m)
-                    H = (P[:, : j0 * m] @ Kb).reshape(S, width, m)
-                else:
-                    H = np.zeros((S, width, m))
-            known = s_r[:, j] + H[:, j - j0]
-            if j > j0:
-                known = known + P[:, j0 * m: j * m] @ KT[j0 * m: j * m]
-            Kjj = KT[j * m:(j + 1) * m].T  # (m, m): ∂s_j/∂p_j
+        with threadpool_limits(limits=1, user_api="blas"):  # small matrices, many steps
+            for j in range(1, n + 1):
+                pred = march.predict(j, st, r[:, j])
+                known, Gj = pred.s_hat, march.G[j]
+                Kjj = Gj.T  # (m, m): ∂s_j/∂p_j
 
-            def evaluate(x, sel, known=known, Kjj=Kjj):
-                s = known[sel] + x @ Kjj.T
-                hl, dh, z = law(z_prev[sel], D_prev[sel], s[:, :E])
-                if self.nonlinear_contact:
-                    cl, dc = contact.correction(s[:, E:])
-                    N_, dN = np.concatenate([hl, cl], axis=1), np.concatenate([dh, dc], axis=1)
-                else:
-                    N_, dN = hl, dh
-                J = eye - dN[:, :, None] * Kjj[None]
-                return x - N_, J, np.concatenate([z, s[:, :E]], axis=1)
+                def evaluate(x, sel, known=known, Gj=Gj, Kjj=Kjj, st=st):
+                    s = known[sel] + x @ Gj
+                    hl, dh, z = law(st.z[sel], st.D[sel], s[:, :E])
+                    if self.nonlinear_contact:
+                        cl, dc = contact.correction(s[:, E:])
+                        N_, dN = np.concatenate([hl, cl], axis=1), np.concatenate([dh, dc], axis=1)
+                    else:
+                        N_, dN = hl, dh
+                    J = eye - dN[:, :, None] * Kjj[None]
+                    return x - N_, J, z
 
-            if self.nonlinear_contact:  # start from the linear contact spring (c = 0)
-                p[:, E:] = 0.0
-            p, extra, iters[j + 1], _ = newton(
-                evaluate, p, scale, tol, max_iterations,
-                lambda active, err, it, j=j: raise_not_converged(j + 1, (j + 1) * problem.dt, active, err, tol,
-                                                   max_iterations, it))
-            P[:, j * m:(j + 1) * m] = p
-            z_prev, D_prev = extra[:, :E], extra[:, E:]
-            zh[:, j + 1], Dh[:, j + 1] = z_prev, D_prev
-        P3 = P.reshape(S, n, m)
-        h = P3[:, :, :E].reshape(S, n * E)
-        F = F_r.reshape(S, -1) + h @ self.K_Fh.T
-        if self.nonlinear_contact:
-            F = F + P3[:, :, E:].reshape(S, n * na) @ self.K_Fc.T
-        out = ReducedResult()
-        zero = np.zeros((S, 1))
-        for spec in self.specs:
-            if spec.kind in ("contact", "unloading"):
-                Fh = np.concatenate([np.zeros((S, 1, na)), F.reshape(S, n, na)], axis=1)
-                out[spec.name] = Fh if spec.kind == "contact" else -Fh / problem.vehicle.axle_loads
-                continue
-            y = F @ emap.rows(spec).T + emap.gravity_part(spec)
-            if spec.kind == "vehicle" and E:
-                y = y - h @ self._vehicle_rows_h(spec).T
-            out[spec.name] = np.concatenate([zero, y], axis=1)
+                if self.nonlinear_contact:  # start from the linear contact spring (c = 0)
+                    p[:, E:] = 0.0
+                p, z, iters[j], _ = newton(
+                    evaluate, p, scale, tol, max_iterations,
+                    lambda active, err, it, j=j: raise_not_converged(j, j * problem.dt, active, err, tol,
+                                                                     max_iterations, it))
+                st = march.advance(j, st, pred, p, z)
+                record(j)
+                zh[:, j], Dh[:, j] = st.z, st.D
+        out = ReducedResult(store)
         out.element_deflection, out.element_z = Dh, zh
         out.element_force = model.element_force(Dh, zh)
         out.newton_iterations = iters
         return out
 
     def bytes_per_sample(self) -> int:
-        """Bytes one sample holds in :meth:`simulate`: the contact values, forces,
-        pseudo-forces, histories and the Newton temporaries, about
-        8·(n + 1)·(4·n_axles + 3·m + 2·E + 2·outputs·n_axles).
+        """Bytes one sample holds in :meth:`simulate`: the contact values, the output and
+        element histories, the states and the Newton temporaries, about
+        8·(n + 1)·(n_axles + 3·E + outputs·n_axles) + 8·(12·(DOFs + modes) + 4·m²).
 
         Returns
         -------
         int
             Bytes.
         """
-        return 8 * (self.n_steps + 1) * (4 * self.n_axles + 3 * self.m + 2 * self.n_elements
-                                         + 2 * len(self.specs) * self.n_axles)
+        problem = self.problem
+        return 8 * ((self.n_steps + 1) * (self.n_axles + 3 * self.n_elements + len(self.specs) * self.n_axles)
+                    + 12 * (problem.vehicle.n_dof + problem.n_modes) + 4 * self.m * self.m)
 
     def samples_per_pass(self, budget: float = 2.0**28) -> int:
         """Samples one :meth:`simulate` call holds in ``budget`` bytes.
@@ -269,13 +258,6 @@ class ReducedCrossing:
             >= 1.
         """
         return max(1, int(budget // self.bytes_per_sample()))
-
-    def _vehicle_rows_h(self, spec):
-        """(n, n·E): vehicle output per unit load a_e (the load is −a_e h_e)."""
-        if spec.name not in self._vehicle_h_rows:
-            kernel = self._hvh[spec.order][:, :, spec.index]  # (lag, e)
-            self._vehicle_h_rows[spec.name] = block_toeplitz(kernel[:, None, :])
-        return self._vehicle_h_rows[spec.name]
 
 
 @legacy_call(positional=("n_samples", "seed", "outputs", "batch_size", "keep_samples", "tol",
