@@ -157,3 +157,14 @@ def test_bad_input_is_refused_before_any_work():
     static = vbi.paper_problem("simplified", dt=0.05).replace(start="static")
     with pytest.raises(NotImplementedError, match="start='static'"):
         ReducedCrossing(static)
+
+
+@pytest.mark.parametrize("bad, match", [(dict(tol=-1.0), "tol"), (dict(max_iterations=0), "max_iterations"),
+                                        (dict(n_samples=1), "n_samples"), (dict(batch_size=0), "batch_size")])
+def test_reduced_monte_carlo_checks_its_arguments_before_drawing(bad, match, monkeypatch):
+    def never(*args, **kwargs):
+        raise AssertionError("a sample was drawn")
+
+    monkeypatch.setattr(vbi.stochastic.reduced, "batch_irregularity", never)
+    with pytest.raises(ValueError, match=match):
+        vbi.reduced_monte_carlo(CASES["secondary"](), **({"n_samples": 4} | bad))

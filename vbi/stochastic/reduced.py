@@ -301,14 +301,26 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, *, n_samples: int =
     progress : bool, optional
         A progress bar over the samples, advanced per pass (``tqdm.auto``), its
         description the pass size and the memory a pass holds (at most 256 MiB, or one
-        batch; :meth:`ReducedCrossing.bytes_per_sample`), besides the explicit map; default
+        batch; :meth:`ReducedCrossing.bytes_per_sample`); default
         on in a terminal or a Jupyter kernel.
 
     Returns
     -------
     Statistics
         ``method = "reduced_monte_carlo"``; ``info`` holds the seed, the pseudo-forces
-        per step, the Newton iterations and the time spent building the map.
+        per step, the Newton iterations and the set-up time (``build_time``: the step
+        gains (LF1); no map of the whole history is built).
+
+    Raises
+    ------
+    ValueError
+        If ``problem`` is not a Problem, ``n_samples`` < 2, ``batch_size`` < 1, ``tol`` is
+        not > 0, ``max_iterations`` < 1, an output is unknown, or the problem is one the
+        reduced crossing refuses (:class:`ReducedCrossing`); all before any sample is drawn.
+    NotImplementedError
+        For a problem with a track or with ``start="static"``.
+    NewtonConvergenceError
+        If Newton's method does not converge at some step (naming the samples of the run).
     """
     start = time.perf_counter()
     if not isinstance(problem, Problem):
@@ -316,6 +328,8 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, *, n_samples: int =
     irregularity = as_spectrum(irregularity)
     n_samples = integer_at_least("n_samples", n_samples, 2)
     batch_size = integer_at_least("batch_size", batch_size, 1)
+    tol = positive("tol", tol)
+    max_iterations = integer_at_least("max_iterations", max_iterations, 1)
     show_progress(progress)  # checks the value before any work
     problem.check_resolution(band_max(irregularity), stacklevel=4)  # the user, past legacy_call
     reduced = ReducedCrossing(problem, outputs)
