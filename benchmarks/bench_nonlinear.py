@@ -200,8 +200,8 @@ def crossings(rep, quick: bool) -> None:
                      bu.fmt_s(t_rc), bu.fmt_s(t_map), f"{t_bf / t_rc:.1f}", f"{diff:.1e}"])
     rep.table(["problem", "steps", "modes", "axles", "pseudo-forces per step", "samples", "brute force",
                "reduced (total)", "of it: map", "speed-up", "max rel. diff., sample by sample"], rows)
-    rep.line("The reduced recursion costs the same per sample whatever the bridge's modes; its "
-             "dense map grows as (steps · axles)² · pseudo-forces, which is what a train pays.")
+    rep.line("The reduced crossing marches each batch once with m Newton unknowns per step instead of "
+             "E + axles; its set-up (\"of it: map\") is the step gains only, no map of the whole history.")
 
     # ---------------------------------------------------------------- Table D
     rep.heading(f"Gaussian equivalent linearisation against Monte Carlo (N = {N})")

@@ -8,7 +8,8 @@
 * :mod:`~vbi.stochastic.covariance` — the irregularity's covariance factor (one choice for all);
 * :mod:`~vbi.stochastic.pseudo_excitation` — :func:`pem`;
 * :mod:`~vbi.stochastic.montecarlo` — :func:`monte_carlo` in seeded batches;
-* :mod:`~vbi.stochastic.reduced` — :func:`reduced_monte_carlo` (ETDM's map for the linear part);
+* :mod:`~vbi.stochastic.reduced` — :func:`reduced_monte_carlo` (the linear part marched, the
+  local nonlinear forces solved per step);
 * :mod:`~vbi.stochastic.stationary` — :func:`stationary_std`, the stationary reference;
 * :mod:`~vbi.stochastic.hysteretic_system` — a linear system with Bouc–Wen elements under
   white noise (stationary and non-stationary linearisation, Monte Carlo);
