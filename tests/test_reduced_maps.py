@@ -168,3 +168,19 @@ def test_reduced_monte_carlo_checks_its_arguments_before_drawing(bad, match, mon
     monkeypatch.setattr(vbi.stochastic.reduced, "batch_irregularity", never)
     with pytest.raises(ValueError, match=match):
         vbi.reduced_monte_carlo(CASES["secondary"](), **({"n_samples": 4} | bad))
+
+
+@pytest.mark.parametrize("contact", ["hertz", "linear"])
+def test_reduced_crossing_without_hysteretic_elements_equals_the_direct_solvers(contact):
+    """m = n_axles pseudo-forces (contact corrections alone) or none (a linear problem)."""
+    base = vbi.Irregularity().sample(2, rng=1)
+    p = vbi.paper_problem("simplified", dt=0.005, speed=30.0, taper=10.0, contact=contact)
+    p = p.replace(duration=2.0)
+    outs = ["bridge_midspan", "body_bounce_acc", "contact_force"]
+    a = vbi.simulate(p, lambda x: 0.2 * base(x), outputs=outs,
+                     **({"tol": 1e-11} if p.is_nonlinear else {"solver": "direct"}))
+    rc = ReducedCrossing(p, outs)
+    b = rc.simulate(lambda x: 0.2 * base(x), tol=1e-11)
+    assert rc.m == (4 if contact == "hertz" else 0)
+    for name in outs:
+        assert np.max(np.abs(b[name] - a[name])) < 1e-10 * np.max(np.abs(a[name])), name
