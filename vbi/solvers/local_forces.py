@@ -15,7 +15,7 @@ variables s_j = (Δ_j[, δ_j]) are affine in p_j (row vectors):
 
     F_j = F̂_j + p_j H_j,     s_j = ŝ_j + p_j G_j,                                      (LF1)
 
-``H_j = [k W_vhᵀ C_j; C_j]`` (m × n_axles), ``C_j = (I + diag(k) D_tot,j)⁻ᵀ``,
+``H_j = [W_vhᵀ diag(k) C_j; C_j]`` (m × n_axles), ``C_j = (I + diag(k) D_tot,j)⁻ᵀ``,
 ``G_j = [H_j^h G_vFᵀ − G_vhᵀ, H_j^h / k; C_j G_vFᵀ, (C_j − I) / k]`` (m × m), and ŝ_j, F̂_j
 the values for p_j = 0 (which hold every earlier pseudo-force through the predictors).
 So a step is: predict (:meth:`LocalForceMarch.predict`), find p_j from ŝ_j and G_j (a
