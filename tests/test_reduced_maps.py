@@ -184,3 +184,19 @@ def test_reduced_crossing_without_hysteretic_elements_equals_the_direct_solvers(
     assert rc.m == (4 if contact == "hertz" else 0)
     for name in outs:
         assert np.max(np.abs(b[name] - a[name])) < 1e-10 * np.max(np.abs(a[name])), name
+
+
+def test_newton_solver_series_and_lapack_solve_the_same_systems():
+    """(I − diag(d) 𝒦_jj) x = b: the Neumann series where ρ < 0.1 and LAPACK beyond."""
+    problem = CASES["generalized_alpha"]()
+    march = LocalForceMarch(problem)
+    j = problem.n_steps // 2
+    Kjj = march.G[j].T
+    rows = np.abs(Kjj).sum(axis=1)
+    rng = np.random.default_rng(0)
+    b = rng.normal(size=(5, march.m))
+    solve = march.newton_solver(j)
+    for rho in (0.0, 1e-3, 0.05, 0.5, 3.0):  # the last two by LAPACK
+        d = rng.uniform(-1, 1, (5, march.m)) * rho / rows.max()
+        ref = np.linalg.solve(np.eye(march.m) - d[:, :, None] * Kjj[None], b[..., None])[..., 0]
+        np.testing.assert_allclose(solve(d, b), ref, rtol=0, atol=1e-14 * np.abs(ref).max())

@@ -110,6 +110,49 @@ class LocalForceMarch:
             G[:, E:, E:] = (C - np.eye(na)[None]) / k
         self.G, self.H = G, H
 
+    def newton_solver(self, j: int, max_terms: int = 12):
+        """The solver of Newton's linear systems at step j: ``(I − diag(d) 𝒦_jj) x = b`` per
+        sample, where d = ∂𝒩/∂s (S, m) is what the Newton iteration carries as its
+        "Jacobian" (see :func:`vbi.solvers.newton.newton`'s ``solve``).
+
+        𝒦_jj is the step's gain (the Newmark compliance of the elements, m per N) and d the
+        laws' tangent stiffness, so their product is usually far below 1: the Neumann series
+        ``x = Σ_k (diag(d) 𝒦_jj)^k b`` is then summed with as many terms as bring its bound
+        ρ^k (ρ = max over samples and rows of ``abs(d_a)·Σ_b abs(𝒦_jj[a, b])``) below 1e-17,
+        at most ``max_terms``; otherwise (ρ > 0.1) the systems are solved by LAPACK.
+
+        Parameters
+        ----------
+        j : int
+            The step, 1 … n.
+        max_terms : int
+            Most terms of the series before LAPACK is used instead.
+
+        Returns
+        -------
+        callable (d (S, m), b (S, m)) → x (S, m)
+        """
+        G = self.G[j]  # x @ G = (𝒦_jj x) for row vectors
+        rows = np.abs(G).sum(axis=0)  # Σ_b abs(𝒦_jj[a, b])
+        Kjj = G.T
+        eye = np.eye(self.m)
+
+        def solve(d, b):
+            if b.shape[1] == 0:
+                return b.copy()
+            rho = float(np.max(np.abs(d) * rows))
+            terms = 0 if rho == 0.0 else int(np.ceil(-17.0 / np.log10(rho))) if rho < 0.1 else max_terms + 1
+            if terms > max_terms:
+                return np.linalg.solve(eye - d[:, :, None] * Kjj[None], b[..., None])[..., 0]
+            x = b.copy()
+            t = b
+            for _ in range(terms):
+                t = (t @ G) * d
+                x += t
+            return x
+
+        return solve
+
     def predict(self, j: int, st: CrossingState, r_j, gravity: bool = True) -> LocalPrediction:
         """The step's predictors and ŝ_j, F̂_j of (LF1) (zero pseudo-forces at t_j).
 

@@ -70,7 +70,7 @@ def _solve_small(J, b):
     return np.linalg.solve(J, b[..., None])[..., 0]
 
 
-def newton(evaluate, x, scale, tol, max_iterations, fail, full_steps: int = 8):
+def newton(evaluate, x, scale, tol, max_iterations, fail, full_steps: int = 8, solve=None):
     """Batched (semismooth) Newton's method, with backtracking after ``full_steps`` updates.
 
     ``evaluate(x, sel)`` → (R (s, m), J (s, m, m), extra (s, …)) for the samples ``sel``
@@ -81,8 +81,11 @@ def newton(evaluate, x, scale, tol, max_iterations, fail, full_steps: int = 8):
     step that does not decrease the scaled residual is halved (up to 30 times, then
     taken anyway). ``fail(active, err, iterations)`` is called (and must raise) when samples
     are still unconverged after ``max_iterations`` updates or their residual is not
-    finite. Returns (x, extra, updates used, largest accepted scaled residual).
+    finite. ``solve(J, b)`` solves J x = b for the batch (default: LAPACK, Cramer's rule
+    for m <= 2); with it, ``J`` may be any per-sample array the solver understands.
+    Returns (x, extra, updates used, largest accepted scaled residual).
     """
+    solve = _solve_small if solve is None else solve
     x = np.array(x, dtype=float)
     R, J, extra = evaluate(x, slice(None))
     err = _scaled_error(R, scale)
@@ -93,7 +96,7 @@ def newton(evaluate, x, scale, tol, max_iterations, fail, full_steps: int = 8):
             fail(active, err, iterations)
         iterations += 1
         whole = active.size == x.shape[0]
-        dx = _solve_small(J if whole else J[active], -(R if whole else R[active]))
+        dx = solve(J if whole else J[active], -(R if whole else R[active]))
         small = row_max_scaled(dx, scale) <= tol  # (active,)
         full_taken = np.zeros(x.shape[0], dtype=bool)
         pending, lam = active, np.ones(active.size)

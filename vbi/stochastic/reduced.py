@@ -188,7 +188,6 @@ class ReducedCrossing:
         iters = np.zeros(n + 1, dtype=int)
         scale = model.scale if self.nonlinear_contact else model.scale[:E]
         law, contact = model.law, model.contact
-        eye = np.eye(m)
         st = model.initial_state(S)
         taps = self._taps
 
@@ -201,10 +200,9 @@ class ReducedCrossing:
         with threadpool_limits(limits=1, user_api="blas"):  # small matrices, many steps
             for j in range(1, n + 1):
                 pred = march.predict(j, st, r[:, j])
-                known, Gj = pred.s_hat, march.G[j]
-                Kjj = Gj.T  # (m, m): ∂s_j/∂p_j
+                known, Gj = pred.s_hat, march.G[j]  # s_j = known + p_j @ Gj
 
-                def evaluate(x, sel, known=known, Gj=Gj, Kjj=Kjj, st=st):
+                def evaluate(x, sel, known=known, Gj=Gj, st=st):
                     s = known[sel] + x @ Gj
                     hl, dh, z = law(st.z[sel], st.D[sel], s[:, :E])
                     if self.nonlinear_contact:
@@ -212,15 +210,15 @@ class ReducedCrossing:
                         N_, dN = np.concatenate([hl, cl], axis=1), np.concatenate([dh, dc], axis=1)
                     else:
                         N_, dN = hl, dh
-                    J = eye - dN[:, :, None] * Kjj[None]
-                    return x - N_, J, z
+                    return x - N_, dN, z  # the "Jacobian" I − diag(dN) 𝒦_jj, solved by march.newton_solver
 
                 if self.nonlinear_contact:  # start from the linear contact spring (c = 0)
                     p[:, E:] = 0.0
                 p, z, iters[j], _ = newton(
                     evaluate, p, scale, tol, max_iterations,
                     lambda active, err, it, j=j: raise_not_converged(j, j * problem.dt, active, err, tol,
-                                                                     max_iterations, it))
+                                                                     max_iterations, it),
+                    solve=march.newton_solver(j))
                 st = march.advance(j, st, pred, p, z)
                 record(j)
                 zh[:, j], Dh[:, j] = st.z, st.D
