@@ -184,8 +184,10 @@ def test_what_a_track_does_not_support_yet_says_so():
                  lambda: vbi.stationary_std(problem, vbi.German("low"), outputs=["body_bounce"])):
         with pytest.raises(NotImplementedError, match="track"):
             call()
-    with pytest.raises(NotImplementedError, match="contact='loss' with a track"):
-        problem.replace(contact="loss")
+    with pytest.raises(NotImplementedError, match="contact_damping with a track"):
+        problem.replace(contact_damping=1e4)
+    with pytest.raises(NotImplementedError, match="Bouc–Wen"):
+        problem.replace(vehicle=vbi.vehicle_model("conventional", secondary=vbi.BoucWen()))
     with pytest.raises(TypeError, match="vbi.Track"):
         problem.replace(track="ballasted")
     with pytest.raises(ValueError, match="start must be one of"):

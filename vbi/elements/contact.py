@@ -19,15 +19,24 @@ G_i + F_i in total) is
 
 Every law returns the force and its derivative dF/dδ (N/m) for Newton's method; at the
 kink of (CL1) the derivative of the side δ > −G/k is taken.
+
+Besides these laws a problem may take ``contact="rigid"`` (:data:`CONTACT_CHOICES`): no
+spring at all, the wheel follows the deck (or the rail) plus r(x) exactly, ``δ ≡ 0``; the
+force is then whatever the coupled equations need. It is linear, the limit k → ∞ of
+``"linear"``, and has no :class:`ContactLaw` (the linear engines drop the 1/k term of
+their compatibility system instead).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["CONTACT_MODELS", "ContactLaw"]
+__all__ = ["CONTACT_MODELS", "CONTACT_CHOICES", "ContactLaw"]
 
+#: the contact laws of a spring between wheel and deck (or rail)
 CONTACT_MODELS = ("linear", "loss", "hertz")
+#: what :class:`vbi.Problem` takes as ``contact``: the laws and the rigid contact
+CONTACT_CHOICES = CONTACT_MODELS + ("rigid",)
 
 
 class ContactLaw:

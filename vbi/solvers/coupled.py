@@ -177,8 +177,12 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
     profile = irregularity
     if solver is None:
         solver = ("newton" if problem.is_nonlinear
-                  else "direct" if problem.has_contact_damping or problem.track is not None
+                  else "direct" if (problem.has_contact_damping or problem.track is not None
+                                    or problem.contact == "rigid")
                   else "iteration")
+    if problem.contact == "rigid" and solver == "iteration":
+        raise ValueError("contact='rigid' is solved by solver='direct' (the default then), not by the "
+                         "whole-process iteration, whose vehicle sweep rides on contact springs")
     if problem.has_contact_damping and solver != "direct":
         raise ValueError(f"contact_damping (tyre damping) is solved by solver='direct', not {solver!r}")
     choice("solver", solver, tuple(SOLVERS))
@@ -194,9 +198,11 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
         positive("tol", options["tol"])
     if solver == "newton":
         integer_at_least("max_iterations", options["max_iterations"], 1)
-        return newton_crossing(problem, profile, outputs, **options)
     if problem.track is not None:  # wheels on the rail, the rail on the bridge
-        return simulate_track(problem, profile, solver, outputs)
+        return simulate_track(problem, profile, solver, outputs,
+                              **(options if solver == "newton" else {}))
+    if solver == "newton":
+        return newton_crossing(problem, profile, outputs, **options)
     if solver == "iteration":
         if not 0 < options["relaxation"] <= 1:
             raise ValueError(f"relaxation must be in (0, 1], got {options['relaxation']!r}")

@@ -170,7 +170,7 @@ def contact_blocks(problem: Problem) -> list[list[tuple[np.ndarray, np.ndarray, 
 
 def _march(problem, excitation, n_batch, observe, gravity, use_blocks=False):
     veh, bri = problem.vehicle_integrator, problem.bridge_integrator
-    vehicle, k = problem.vehicle, problem.axle_stiffness
+    vehicle = problem.vehicle
     phi = problem.contact_modes  # (n+1, na, m)
     G = vehicle.axle_loads if gravity else np.zeros(vehicle.n_axles)
     wheel = list(vehicle.wheel_dofs)
@@ -178,7 +178,7 @@ def _march(problem, excitation, n_batch, observe, gravity, use_blocks=False):
     # wheel displacement per unit contact force: W K̂_v⁻¹ L_v; bridge: Φc K̂_b⁻¹ Φcᵀ
     Dv = veh.Khat_inv[np.ix_(wheel, wheel)]
     Db = np.einsum("jam,m,jbm->jab", phi, bri.Khat_inv, phi)
-    system = np.diag(1.0 / k) + Dv[None] + Db  # (n+1, na, na)
+    system = np.diag(problem.contact_compliance) + Dv[None] + Db  # (n+1, na, na); 1/k = 0: rigid
     system_inv_T = np.linalg.inv(system).transpose(0, 2, 1)
     gravity_u = np.einsum("jab,b->ja", Db, G)  # deflection response to G at t_j
     veh_gain = veh.Khat_inv[:, wheel].T  # (na, n_dof): F @ veh_gain = K̂⁻¹ L F
@@ -324,7 +324,12 @@ def _march_moving_loads(problem: Problem, n_batch: int, observe: Callable, gravi
 
 def iterate(problem: Problem, r: np.ndarray, rec: Recorder,
                tol: float, relaxation: float, max_sweeps: int):
-    """Whole-process inter-system iteration (Zhang & Xia 2013); returns (sweeps, residual)."""
+    """Whole-process inter-system iteration (Zhang & Xia 2013); returns (sweeps, residual).
+
+    ValueError for ``contact="rigid"``: the vehicle's sweep rides on its contact springs."""
+    if problem.contact == "rigid":
+        raise ValueError("contact='rigid' is not solved by the whole-process iteration (its vehicle sweep "
+                         "rides on contact springs): use solver='direct'")
     vehicle, k = problem.vehicle, problem.axle_stiffness
     wheel = list(vehicle.wheel_dofs)
     # the vehicle on its contact springs over a prescribed rail: K + L k Lᵀ, load L k rail

@@ -35,7 +35,7 @@ from .._frozen import Immutable
 from .._validation import PlausibilityWarning, choice, finite_array, integer_at_least, nonnegative, positive
 from ..bridges.base import Bridge
 from ..bridges.beam import Beam
-from ..elements.contact import CONTACT_MODELS
+from ..elements.contact import CONTACT_CHOICES
 from ..parameters import PAPER
 from ..units import speed_in_m_per_s
 from ..vehicles.model import VehicleModel, vehicle_model
@@ -148,11 +148,17 @@ class Problem(Immutable):
     gamma, beta : float, optional
         Plain Newmark parameters instead of ``rho_inf`` (must be unconditionally stable:
         γ ≥ 1/2, β ≥ γ/2). Give either these or ``rho_inf``.
-    contact : {"linear", "loss", "hertz"}
+    contact : {"linear", "loss", "hertz", "rigid"}
         Wheel–rail contact law (:mod:`vbi.elements.contact`): the linear spring of
         Eq. 18 (default); the same spring whose total force G + F cannot become tensile
-        (contact loss); or Hertz's law with contact loss, linearised stiffness k at the
-        static load.
+        (contact loss); Hertz's law with contact loss, linearised stiffness k at the
+        static load; or ``"rigid"``, no spring: the wheel follows the deck (the rail,
+        with a track) plus r(x) exactly, the limit k → ∞ of "linear" (``contact_stiffness``
+        is then unused). With a track the spring (or the rigid tie) is between wheel and
+        rail. "rigid" is linear: :func:`vbi.simulate` (``solver="direct"``, its default
+        then), marching ETDM, PEM and :func:`vbi.monte_carlo` solve it; the whole-process
+        iteration and the explicit map (dense ETDM) need a spring and refuse it. "loss"
+        and "hertz" are solved by Newton's method in every step, with or without a track.
     acceleration : float
         Constant acceleration of the one vehicle along its travel, m/s² (negative:
         braking): ``x_i(t) = v t + a t²/2 − approach − d_i``. A vehicle that would stop
@@ -284,18 +290,29 @@ class Problem(Immutable):
             self.contact_damping = c
         if np.any(np.asarray(self.contact_damping) > 0):
             if self.contact != "linear" or getattr(vehicle, "elements", ()):
-                raise ValueError("contact_damping (tyre damping) is for linear problems: the Newton engine "
-                                 "of hysteretic elements and nonlinear contact does not take it")
+                raise ValueError(f"contact_damping (tyre damping) is for linear problems with the contact "
+                                 f"spring (contact='linear'), got contact={self.contact!r}"
+                                 f"{' and Bouc–Wen elements' if getattr(vehicle, 'elements', ()) else ''}: "
+                                 f"a rigid contact has no spring to damp, and the Newton engine of "
+                                 f"hysteretic elements and nonlinear contact does not take it")
             if isinstance(vehicle, MovingLoads):
                 raise ValueError("contact_damping needs a vehicle with wheels; moving loads have no contact")
         self._warn_implausible(steps_on_deck)
         self.scheme = scheme  #: dict(gamma, beta, alpha_m, alpha_f) of the integrator
         self.gamma, self.beta = scheme["gamma"], scheme["beta"]
+        if self.contact == "rigid" and self.gamma == 0.5:
+            warnings.warn(
+                "contact='rigid' with a scheme without high-frequency dissipation (rho_inf = 1, or Newmark "
+                "gamma = 1/2): the contact force of a rigid tie is a constraint force, and this scheme "
+                "leaves its alternating (period 2 dt) error undamped, so contact forces, wheel unloading, "
+                "wheel and rail accelerations and the rail under the wheels are not meaningful (body and "
+                "deck responses are); use rho_inf <= 0.9", ResolutionWarning, stacklevel=3)
         self.track = check_track(track, self)  #: the track between wheel and deck, or None
         self.start = choice("start", start, ("zero", "static"))
-        if self.start == "static" and self.is_nonlinear:
+        if self.start == "static" and self.is_nonlinear and self.track is None:
             raise NotImplementedError("start='static' with Bouc–Wen elements or a nonlinear contact law "
-                                      "is not supported yet")
+                                      "is not supported yet without a track (the track engine takes "
+                                      "it for contact='loss' and 'hertz')")
         if self.start == "static" and self.has_contact_damping:
             raise NotImplementedError("start='static' with contact_damping is not supported yet")
 
@@ -385,7 +402,7 @@ class Problem(Immutable):
     def is_nonlinear(self) -> bool:
         """True with Bouc–Wen vehicle elements (any α) or a nonlinear contact law: the
         problem is then solved by ``simulate(..., solver="newton")`` (Newton within each step)."""
-        return self.contact != "linear" or bool(getattr(self.vehicle, "elements", ()))
+        return self.contact in ("loss", "hertz") or bool(getattr(self.vehicle, "elements", ()))
 
     @cached_property
     def track_structure(self):
@@ -438,6 +455,15 @@ class Problem(Immutable):
         k = np.broadcast_to(np.asarray(self.contact_stiffness, dtype=float), (self.vehicle.n_axles,)).copy()
         k.setflags(write=False)
         return k
+
+    @cached_property
+    def contact_compliance(self) -> np.ndarray:
+        """(n_axles,) compliance of each contact, m/N: 1/k, or 0 for ``contact="rigid"`` (the
+        wheel follows deck or rail + r exactly); the ``k⁻¹`` term of the linear engines'
+        compatibility system."""
+        c = np.zeros(self.vehicle.n_axles) if self.contact == "rigid" else 1.0 / self.axle_stiffness
+        c.setflags(write=False)
+        return c
 
     @cached_property
     def axle_damping(self) -> np.ndarray:
@@ -739,8 +765,10 @@ def _duration(traffic, length: float, approach: float, duration) -> float:
 
 
 def _check_contact(contact, vehicle) -> str:
-    choice("contact", contact, CONTACT_MODELS)
-    if contact != "linear":
+    choice("contact", contact, CONTACT_CHOICES)
+    if contact == "rigid" and isinstance(vehicle, MovingLoads):
+        raise ValueError("contact='rigid' needs a vehicle with wheels; moving loads have no contact")
+    if contact in ("loss", "hertz"):
         if isinstance(vehicle, MovingLoads):
             raise ValueError(f"contact={contact!r} needs a vehicle with wheels; moving loads have "
                              f"no contact forces")

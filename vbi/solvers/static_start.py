@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.linalg import splu
 
+from ..elements.contact import ContactLaw
 from ..vehicles.moving_loads import MovingLoads
 
 __all__ = ["StaticState", "static_state", "static_initial_states"]
@@ -81,8 +82,7 @@ def static_state(problem) -> StaticState:
         return StaticState(vehicle=np.zeros(0), contact_force=F, structure=-X @ G)
     vehicle = problem.vehicle
     n = vehicle.n_dof
-    k = problem.axle_stiffness
-    A = np.block([[vehicle.K, -vehicle.L], [vehicle.L.T, np.diag(1.0 / k) + D]])
+    A = np.block([[vehicle.K, -vehicle.L], [vehicle.L.T, np.diag(problem.contact_compliance) + D]])
     b = np.concatenate([np.zeros(n), -D @ G])
     try:
         sol = np.linalg.solve(A, b)
@@ -92,8 +92,52 @@ def static_state(problem) -> StaticState:
     if not np.all(np.isfinite(sol)) or residual > 1e-8:
         sol = np.linalg.lstsq(A, b, rcond=None)[0]
         residual = float(np.linalg.norm(A @ sol - b) / max(np.linalg.norm(b), 1e-300))
+    if problem.contact in ("loss", "hertz"):
+        sol, residual = _nonlinear_contact(problem, A, b, sol, n, G)
     y, F = sol[:n], sol[n:]
     return StaticState(vehicle=y, contact_force=F, structure=X @ (-G - F), residual=residual)
+
+
+def _nonlinear_contact(problem, A, b, sol, n, G, tol=1e-12, max_iterations=50):
+    """The static equilibrium under ``contact="loss"`` or ``"hertz"`` from the linear one.
+
+    The contact rows of the linear system, ``L_vᵀ y + (k⁻¹ + D) F = −D G``, hold the
+    spring's compression ``F/k``; the law's own compression ``δ(F)`` replaces it: for
+    "loss" it is F/k while every wheel carries load (G + F > 0), for "hertz"
+    ``δ = ((G + F)/C_H)^(2/3) − δ0`` (CL2). Newton's method on [y; F] with that row.
+    """
+    k = problem.axle_stiffness
+    F = sol[n:]
+    if np.any(G + F <= 0):
+        raise ValueError(f"contact={problem.contact!r}: in the static equilibrium a wheel carries no load "
+                         f"(G + F = {G + F} N): no static start exists")
+    if problem.contact == "loss":
+        return sol, float(np.linalg.norm(A @ sol - b) / max(np.linalg.norm(b), 1e-300))
+    law = ContactLaw("hertz", k, G)
+    delta0, C_H = law.delta0, law.C_H
+    linear_rows = A[n:, n:] - np.diag(1.0 / k)  # L_vᵀ y + D F: the rest of the contact rows
+    sol = sol.copy()
+    for _ in range(max_iterations):
+        F = sol[n:]
+        if np.any(G + F <= 0):
+            break
+        delta = (np.maximum(G + F, 0.0) / C_H) ** (2.0 / 3.0) - delta0
+        R = A @ sol - b
+        R[n:] += delta - F / k  # the law's compression instead of the spring's
+        J = A.copy()
+        J[n:, n:] = linear_rows + np.diag((2.0 / 3.0) * (G + F) ** (-1.0 / 3.0) / C_H ** (2.0 / 3.0))
+        step = np.linalg.lstsq(J, -R, rcond=None)[0]
+        sol += step
+        if np.max(np.abs(step[n:]) / G) < tol:
+            break
+    F = sol[n:]
+    if np.any(G + F <= 0):
+        raise ValueError("contact='hertz': the static Newton iteration left a wheel without load; no static "
+                         "start found")
+    delta = (np.maximum(G + F, 0.0) / C_H) ** (2.0 / 3.0) - delta0
+    R = A @ sol - b
+    R[n:] += delta - F / k
+    return sol, float(np.linalg.norm(R) / max(np.linalg.norm(b), 1e-300))
 
 
 def static_initial_states(problem, n_batch: int):

@@ -18,6 +18,20 @@ cached while axles pass it), the contact forces from the (n_axles × n_axles) co
 finished. (Zhang & Xia's whole-process iteration is not offered with a track: it
 converges only when the structure is much stiffer than the contact springs.)
 
+Contact laws (:class:`vbi.Problem` ``contact=``), the same as without a track:
+
+* ``"linear"``: the compatibility system above;
+* ``"rigid"``: the same system without ``k⁻¹``, ``(W K̂_v⁻¹ L_v + D_s) F_j = rhs``: the
+  wheel's displacement is the rail's under it plus r at every t_j (the wheel's mass joins
+  the rail's discrete equations; the convective terms of a moving contact are those the
+  time-varying interpolation N_j gives);
+* ``"loss"`` and ``"hertz"`` (:class:`vbi.elements.contact.ContactLaw`): the compression
+  is linear in the forces, ``δ_j = rhs − A F_j`` with ``A = W K̂_v⁻¹ L_v + D_s``, and
+  ``F_j = F_law(δ_j)`` is solved by the batched Newton's method of
+  :mod:`vbi.solvers.newton` (n_axles unknowns per sample, Jacobian ``I + diag(F′) A``),
+  started from the linear solution clipped at −G: where no wheel leaves the rail under
+  "loss" that start is the answer, and the crossing equals "linear" bit for bit.
+
 Starts: zero (the paper's: every load at t_0 zero) or ``start="static"``, the static
 equilibrium of the coupled system (:mod:`vbi.solvers.static_start`).
 """
@@ -31,11 +45,13 @@ import numpy as np
 import scipy.sparse as sp
 from threadpoolctl import threadpool_limits
 
+from ..elements.contact import ContactLaw
 from .excitation import evaluate_profile
-from .results import SimulationResult
-from .taps import Recorder
+from .newton import newton, raise_not_converged
 from .outputs import parse_outputs
+from .results import SimulationResult
 from .static_start import static_state
+from .taps import Recorder
 
 __all__ = ["march_track", "simulate_track", "TrackSimulationResult"]
 
@@ -44,9 +60,22 @@ __all__ = ["march_track", "simulate_track", "TrackSimulationResult"]
 class TrackSimulationResult(SimulationResult):
     """A :class:`vbi.SimulationResult` of a crossing with a track; single (unbatched)
     runs keep the structure's states, for :meth:`rail_displacement` and
-    :meth:`bridge_displacement` at any point."""
+    :meth:`bridge_displacement` at any point.
+
+    Parameters
+    ----------
+    t, histories, solver, sweeps, residual, problem
+        As for :class:`vbi.SimulationResult`.
+    structure_history : (n + 1, n_dof) ndarray, optional
+        The structure's states z (track DOFs, then the bridge's modal coordinates) of a
+        single run; None for a batch.
+    newton_iterations : (n + 1,) int ndarray, optional
+        With ``contact="loss"`` or ``"hertz"``: Newton updates used at each step (the most
+        any sample needed; 0 where the linear start was the answer). None otherwise.
+    """
 
     structure_history: np.ndarray | None = None
+    newton_iterations: np.ndarray | None = None
 
     def _history(self) -> np.ndarray:
         if self.structure_history is None:
@@ -147,19 +176,45 @@ def _initial_states(problem, n_batch: int, gravity: bool):
 
 
 def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, observe: Callable,
-                gravity: bool = True) -> None:
+                gravity: bool = True, tol: float = 1e-10, max_iterations: int = 50) -> np.ndarray:
     """The direct solver with a track, marching a batch step by step.
 
     Same interface as :func:`vbi.solvers.coupled.march`: ``excitation(j)`` gives the
     (windowed) irregularity at the contact points at t_j, ``(n_batch, n_axles)``;
     ``observe(j, (y, ẏ, ÿ), (z, ż, z̈), F)`` is called at j = 0 … n, z the structure's
-    states (track DOFs, then the bridge's modal coordinates).
+    states (track DOFs, then the bridge's modal coordinates). ``tol`` and
+    ``max_iterations``: Newton's method of ``contact="loss"`` and ``"hertz"`` (the scaled
+    residual ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`).
+
+    Returns the Newton updates used at each step, ``(n + 1,)`` int (zeros for the linear
+    and rigid contacts). ValueError for a nonlinear contact law without gravity (its
+    laws are defined about the static axle loads).
     """
+    if problem.is_nonlinear and not gravity:
+        raise ValueError(f"contact={problem.contact!r} needs the axle loads (gravity=True): its law is "
+                         f"defined about the static load G")
     with threadpool_limits(limits=1, user_api="blas"):
-        _march(problem, excitation, n_batch, observe, gravity)
+        return _march(problem, excitation, n_batch, observe, gravity, tol, max_iterations)
 
 
-def _march(problem, excitation, n_batch, observe, gravity):
+def _contact_newton(j, t, law, rhs, A, system, G, tol, max_iterations):
+    """Contact forces ``F = F_law(rhs − F Aᵀ)`` of a batch at step j (module notes), by Newton."""
+    na = A.shape[0]
+    eye = np.eye(na)
+    F0 = np.maximum(np.linalg.solve(system, rhs.T).T, -G)  # the linear solution, clipped
+
+    def evaluate(x, sel, jacobian=True):
+        Fl, dF = law.force(rhs[sel] - x @ A.T)
+        return x - Fl, eye[None] + dF[:, :, None] * A[None], np.zeros((x.shape[0], 0))
+
+    def fail(active, err, iterations):
+        raise_not_converged(j, t, active, err, tol, max_iterations, iterations)
+
+    F, _, iterations, _ = newton(evaluate, F0, G, tol, max_iterations, fail)
+    return F, iterations
+
+
+def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterations=50):
     structure = problem.track_structure
     st = structure.integrator
     vehicle = problem.vehicle
@@ -172,10 +227,13 @@ def _march(problem, excitation, n_batch, observe, gravity):
     yd, ydd = np.zeros_like(y), np.zeros_like(y)
     zd, zdd = np.zeros_like(z), np.zeros_like(z)
     generalized = st.alpha_f != 0.0
+    iterations = np.zeros(n1, dtype=int)
     if not moving:
         veh = problem.vehicle_integrator
         wheel = list(vehicle.wheel_dofs)
-        k = problem.axle_stiffness
+        compliance = np.diag(problem.contact_compliance)  # 1/k; 0 for the rigid contact
+        law = (ContactLaw(problem.contact, problem.axle_stiffness, vehicle.axle_loads)
+               if problem.is_nonlinear else None)
         Dv = veh.Khat_inv[np.ix_(wheel, wheel)]
         veh_gain = veh.Khat_inv[:, wheel].T
         fv_prev = None
@@ -194,7 +252,11 @@ def _march(problem, excitation, n_batch, observe, gravity):
             Ds = np.einsum("bak,ak->ab", X[:, dj], Nj)  # rail deflection under a per unit load at b
             u_pred = np.einsum("sak,ak->sa", z_pred[:, dj], Nj)
             rhs = u_pred - Ds @ G + excitation(j) - y_pred[:, wheel]
-            F = np.linalg.solve(np.diag(1.0 / k) + Dv + Ds, rhs.T).T
+            if law is None:
+                F = np.linalg.solve(compliance + Dv + Ds, rhs.T).T
+            else:
+                F, iterations[j] = _contact_newton(j, problem.t[j], law, rhs, Dv + Ds, compliance + Dv + Ds,
+                                                   G, tol, max_iterations)
             y_new = y_pred + F @ veh_gain
             yd, ydd = veh.finish(y_new, y, yd, ydd)
             y = y_new
@@ -210,24 +272,37 @@ def _march(problem, excitation, n_batch, observe, gravity):
             for c in range(4):  # the rail loads at t_j, for step j + 1
                 np.add.at(fs_prev, (slice(None), dj[:, c]), load * Nj[:, c])
         observe(j, (y, yd, ydd), (z, zd, zdd), F)
+    return iterations
 
 
-def simulate_track(problem, profile=None, solver: str = "direct", outputs=None) -> TrackSimulationResult:
+def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, tol: float = 1e-10,
+                   max_iterations: int = 50) -> TrackSimulationResult:
     """:func:`vbi.simulate` for a problem with a track, by the direct solver.
 
-    The whole-process iteration is refused (ValueError): it converges only when the
-    structure under the wheels is much stiffer than the contact springs, and a track
-    (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty times softer.
+    ``solver`` is "direct" for the linear and rigid contacts and "newton" (the same
+    direct solver, with Newton's method on the contact forces in every step; ``tol``,
+    ``max_iterations``) for "loss" and "hertz"; "newton" on a linear problem is the
+    direct solver. The whole-process iteration is refused (ValueError): it converges
+    only when the structure under the wheels is much stiffer than the contact springs,
+    and a track (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty
+    times softer.
     """
-    if solver != "direct":
-        raise ValueError(f"solver={solver!r}: with a track only solver='direct' runs (the whole-process "
-                         f"iteration diverges: the contact springs are much stiffer than the track)")
+    if solver not in ("direct", "newton"):
+        raise ValueError(f"solver={solver!r}: with a track only solver='direct' runs (or 'newton' for "
+                         f"contact='loss' or 'hertz'; the whole-process iteration diverges: the contact "
+                         f"springs are much stiffer than the track)")
+    if problem.is_nonlinear and solver != "newton":
+        raise ValueError(f"contact={problem.contact!r} with a track is solved by solver='newton' (the "
+                         f"default for it), not {solver!r}")
     specs = parse_outputs(problem, outputs)
     r = evaluate_profile(problem, profile)
     squeeze = r.ndim == 2
     r3 = r[None] if squeeze else r
     rec = Recorder(problem, specs, r3.shape[0], keep_modal=squeeze)
-    march_track(problem, lambda j: r3[:, j], r3.shape[0], rec.record)
+    iterations = march_track(problem, lambda j: r3[:, j], r3.shape[0], rec.record, tol=tol,
+                             max_iterations=max_iterations)
+    iterations.setflags(write=False)
     return TrackSimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver, sweeps=1,
-                                 residual=0.0, problem=problem, structure_history=rec.modal)
+                                 residual=0.0, problem=problem, structure_history=rec.modal,
+                                 newton_iterations=iterations if problem.is_nonlinear else None)
 

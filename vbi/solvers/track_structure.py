@@ -173,33 +173,77 @@ class TrackStructure:
 
 def check_track(track, problem):
     """``track`` checked for ``problem`` (a :class:`vbi.Problem` whose vehicle and contact
-    are set): None, or a :class:`vbi.Track` with what the track engine supports yet —
-    the linear contact and linear vehicles."""
+    are set): None, or a :class:`vbi.Track`.
+
+    The track engine (:mod:`vbi.solvers.track_crossing`) takes every contact
+    (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``) for one vehicle at constant speed.
+
+    Parameters
+    ----------
+    track : vbi.Track or None
+        The track given to the problem.
+    problem : vbi.Problem
+        The problem being built (its vehicle, contact, traffic and damping set).
+
+    Returns
+    -------
+    vbi.Track or None
+        ``track``.
+
+    Raises
+    ------
+    TypeError
+        ``track`` is neither None nor a :class:`vbi.Track`.
+    NotImplementedError
+        What the track engine does not support yet: hysteretic (Bouc–Wen) vehicle
+        elements, several vehicles (:class:`vbi.Moving`) or an acceleration, and
+        ``contact_damping``.
+    """
     if track is None:
         return None
     if not isinstance(track, Track):
         raise TypeError(f"track must be None or a vbi.Track (e.g. vbi.Track.ballasted()), got "
                         f"{type(track).__name__}")
-    if problem.contact != "linear":
-        raise NotImplementedError(f"contact={problem.contact!r} with a track is not supported yet: only "
-                                  f"the linear wheel–rail spring (contact='linear')")
-    if problem.is_nonlinear:
+    if getattr(problem.vehicle, "elements", ()):
         raise NotImplementedError("hysteretic (Bouc–Wen) vehicle elements with a track are not "
-                                  "supported yet")
+                                  "supported yet (the track engine solves the contact forces only); "
+                                  "without a track, vbi.simulate(..., solver='newton') takes them")
     if not problem.uniform_motion:
         raise NotImplementedError("a track with several vehicles (vbi.Moving) or an acceleration is not "
                                   "supported yet: one vehicle at constant speed")
     if problem.has_contact_damping:
-        raise NotImplementedError("contact_damping with a track is not supported yet")
+        raise NotImplementedError("contact_damping with a track is not supported yet; without a track "
+                                  "vbi.simulate(..., solver='direct') takes it")
     return track
 
 
 def refuse_track(problem, what: str) -> None:
-    """NotImplementedError when ``problem`` has a track: ``what`` does not support it yet."""
+    """Refuse what the engines without the coupled march do not support yet.
+
+    The explicit map (dense ETDM) and the stationary vehicle response call it: neither
+    takes a track, nor the rigid contact (both are built on the contact springs' 1/k).
+
+    Parameters
+    ----------
+    problem : vbi.Problem
+        The problem to check.
+    what : str
+        The engine, for the message.
+
+    Raises
+    ------
+    NotImplementedError
+        When ``problem`` has a track or ``contact="rigid"``, naming the methods that do
+        take it.
+    """
     if getattr(problem, "track", None) is not None:
         raise NotImplementedError(
             f"{what} with a track is not supported yet; vbi.simulate and vbi.monte_carlo "
             f"(solver='direct'), marching ETDM and vbi.pem are")
+    if getattr(problem, "contact", None) == "rigid":
+        raise NotImplementedError(
+            f"{what} with contact='rigid' is not supported (it is built on the contact springs); "
+            f"vbi.simulate and vbi.monte_carlo (solver='direct'), marching ETDM and vbi.pem take it")
 
 
 def parse_track_output(problem, name: str, base: str, order: int) -> OutputSpec | None:

@@ -182,9 +182,11 @@ def etdm(problem: Problem, irregularity=None, *, outputs: Iterable[str] | None =
         return etdm_gaussian(problem, irregularity, specs, mean_profile, options["factor_rtol"], start)
     if problem.moving_loads:  # no dynamics: the deterministic bridge response, std 0
         method = "marching"
-    if problem.start == "static" or problem.track is not None:  # the explicit map: zero start, no track
+    if problem.start == "static" or problem.track is not None or problem.contact == "rigid":
+        # the explicit map: zero start, no track, contact springs
         if method == "dense":
-            what = "with a track" if problem.track is not None else "with start='static'"
+            what = ("with a track" if problem.track is not None else "with contact='rigid'"
+                    if problem.contact == "rigid" else "with start='static'")
             raise NotImplementedError(f"dense ETDM {what} is not supported yet; use method='marching' "
                                       f"(or 'auto')")
         method = "marching"

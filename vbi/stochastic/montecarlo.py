@@ -330,7 +330,10 @@ def monte_carlo(problem: Problem, irregularity=None, *,
     n_samples = integer_at_least("n_samples", n_samples, 2)
     batch_size = integer_at_least("batch_size", batch_size, 1)
     if solver is None:
-        solver = "newton" if problem.is_nonlinear else "direct" if problem.has_contact_damping else "iteration"
+        solver = ("newton" if problem.is_nonlinear
+                  else "direct" if (problem.has_contact_damping or problem.track is not None
+                                    or problem.contact == "rigid")
+                  else "iteration")
     choice("solver", solver, tuple(SOLVERS))
     check_engine_options("monte_carlo", SOLVERS, solver, solver_options,
                          valid=tuple(inspect.signature(monte_carlo).parameters))

@@ -1,0 +1,151 @@
+"""Contact laws with a track (and the rigid contact without one): "rigid", "loss", "hertz"."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import vbi
+from vbi.solvers.linear import march
+from vbi.solvers.outputs import parse_outputs
+from vbi.solvers.taps import OutputTaps
+from vbi.stochastic.covariance import irregularity_covariance_factor
+from vbi.stochastic.montecarlo import batch_irregularity, batch_seeds
+
+TRACK = vbi.Track.ballasted()
+COACH = vbi.vehicle_model("conventional")
+DECK = vbi.Beam(16.0, 2.0e10, 1.2e4, n_elements=16, damping=0.02)
+PROFILE = vbi.Irregularity().sample(1, rng=3)[0]
+OUTPUTS = ["bridge_midspan", "contact_force", "body_bounce_acc", "Zw1"]
+
+
+def outputs_for(track):
+    return OUTPUTS + (["rail@8.0"] if track is not None else [])
+
+
+def coach_problem(track=TRACK, **kw):
+    options = dict(speed=40.0, contact_stiffness=2e9, dt=0.002, approach=4.0, taper=4.0, track=track,
+                   start="static", rho_inf=0.8) | kw
+    return vbi.Problem(COACH, DECK, **options)
+
+
+def relative(a, b, ref):
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(ref)))
+
+
+# ------------------------------------------------------------------ rigid contact
+@pytest.mark.parametrize("with_track", [True, False])
+def test_rigid_wheel_follows_rail_plus_irregularity_exactly(with_track):
+    problem = coach_problem(track=TRACK if with_track else None, contact="rigid",
+                            start="static" if with_track else "zero")
+    res = vbi.simulate(problem, PROFILE, outputs=OUTPUTS)
+    assert res.solver == "direct"
+    x = problem.axle_positions
+    r = PROFILE(x) * problem.irregularity_window[:, None]
+    if with_track:
+        structure = problem.track_structure
+        B = structure.model.rail_shape_matrix(x[:, 0])
+        under = np.einsum("jd,jd->j", np.asarray(B.todense()), res.structure_history[:, :structure.n_track])
+    else:
+        on = (x[:, 0] >= 0) & (x[:, 0] <= DECK.length)
+        under = np.zeros(len(x))
+        deck = res.bridge_displacement(x[on, 0])  # (n_on, n_on): the deck at every wheel position
+        under[on] = deck[np.flatnonzero(on), np.arange(on.sum())]
+    wheel = res["Zw1"]
+    # the wheel DOF is measured from its rigid-ground equilibrium, the rail and deck from rest
+    assert np.max(np.abs(wheel - under - r[:, 0])) < 1e-12 * np.max(np.abs(wheel))  # measured 1e-15
+
+
+@pytest.mark.parametrize("with_track", [True, False])
+def test_a_stiff_contact_spring_tends_to_the_rigid_contact_like_one_over_k(with_track):
+    """The gap between a spring k·s and the rigid tie, relative to the response's peak with
+    the default spring (k = 2e9 N/m), for s = 1e3 … 1e6. Measured with a track: mid-span
+    1.44e-6 … 1.44e-9, contact force 3.2e-4 … 3.2e-7, the rail under a wheel 2.6e-5 …
+    2.6e-8; without: mid-span 6.7e-7 … 7.0e-10, contact force 9.6e-2 … 1.0e-4 (the
+    wheel on the deck is stiffer, so the spring's compliance matters more). Each decade
+    of k divides every gap by 9.2 … 10.1: the error is O(1/k)."""
+    track = TRACK if with_track else None
+    start = "static" if with_track else "zero"
+    outputs = outputs_for(track)
+    rigid = vbi.simulate(coach_problem(track=track, start=start, contact="rigid"), PROFILE, solver="direct",
+                         outputs=outputs)
+    linear = vbi.simulate(coach_problem(track=track, start=start), PROFILE, solver="direct", outputs=outputs)
+    gaps = []
+    for scale in (1e3, 1e4, 1e5, 1e6):
+        stiff = vbi.simulate(coach_problem(track=track, start=start, contact_stiffness=2e9 * scale), PROFILE,
+                             solver="direct", outputs=outputs)
+        gaps.append({n: relative(stiff[n], rigid[n], linear[n]) for n in outputs})
+    for name in outputs:
+        g = np.array([gap[name] for gap in gaps])
+        assert np.all((8.5 < g[:-1] / g[1:]) & (g[:-1] / g[1:] < 11.5)), (name, g)
+    assert gaps[-1]["bridge_midspan"] < 1e-8 and gaps[-1]["contact_force"] < 2e-4
+    # and the rigid tie differs from the default spring by far more than that
+    assert relative(rigid["contact_force"], linear["contact_force"], linear["contact_force"]) > 0.1
+
+
+def test_rigid_contact_random_methods_agree():
+    """Marching ETDM with a rigid contact against the covariance of its definition (the map
+    built from unit irregularities), PEM converging to it, and Monte Carlo the sample
+    statistics of the direct solver's runs."""
+    beam = vbi.Beam(6.0, 3e9, 6e3, n_elements=6, damping=0.02)
+    problem = vbi.Problem(vbi.quarter_car(), beam, speed=30.0, contact_stiffness=2.0e8, dt=0.004,
+                          approach=1.5, taper=1.5, track=TRACK, start="static", contact="rigid", rho_inf=0.8)
+    spectrum = vbi.German("low", wavelengths=(1.0, 120.0))
+    outputs = ["bridge_midspan", "contact_force", "rail@3.3_acc", "z_s_acc"]
+    etdm = vbi.etdm(problem, spectrum, outputs=outputs)
+    assert etdm.info["method"] == "marching"
+    n, na = problem.n_steps, problem.vehicle.n_axles
+    U = irregularity_covariance_factor(problem, spectrum, rtol=1e-14)
+    taps = OutputTaps(problem, parse_outputs(problem, outputs))
+    history = {name: [] for name in outputs}
+
+    def observe(j, vehicle, structure, F):
+        for name, value in taps(vehicle, structure, F).items():
+            history[name].append(np.array(value))
+
+    unit = np.zeros((n * na, na))
+
+    def excitation(j):
+        unit[:] = 0.0
+        unit[(j - 1) * na + np.arange(na), np.arange(na)] = 1.0
+        return unit
+
+    march(problem, excitation, n * na, observe, gravity=False)
+    for name in outputs:
+        A = np.stack(history[name])
+        A = A.transpose(0, 2, 1) if A.ndim == 3 else A
+        std = np.sqrt(((A @ U) ** 2).sum(axis=-1))
+        assert np.max(np.abs(std - etdm.std[name])) < 1e-8 * np.max(etdm.std[name]), name
+    pem = vbi.pem(problem, spectrum, outputs=outputs, n_frequencies=256)
+    for name in outputs:
+        assert np.max(np.abs(pem.std[name] - etdm.std[name])) < 2e-2 * np.max(etdm.std[name]), name
+    mc = vbi.monte_carlo(problem, spectrum, n_samples=5, rng=4, outputs=outputs, batch_size=5, progress=False)
+    assert mc.info["solver"] == "direct"  # the default for a rigid contact
+    r, _ = batch_irregularity(problem, spectrum, batch_seeds(4, 1)[0][0], 5)
+    runs = vbi.simulate(problem, r, outputs=outputs)
+    for name in outputs:
+        np.testing.assert_allclose(mc.std[name], runs[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-15)
+
+
+def test_what_the_rigid_contact_refuses():
+    no_track = coach_problem(track=None, start="zero", contact="rigid")
+    with pytest.raises(ValueError, match="solver='direct'"):
+        vbi.simulate(no_track, PROFILE, solver="iteration")
+    for call in (lambda: vbi.etdm(no_track, outputs=["bridge_midspan"], variant="dense"),
+                 lambda: vbi.explicit_map(no_track),
+                 lambda: vbi.stationary_std(no_track, vbi.German("low"), outputs=["body_bounce"])):
+        with pytest.raises(NotImplementedError, match="rigid"):
+            call()
+    with pytest.raises(ValueError, match="contact_damping"):
+        no_track.replace(contact_damping=1e4)
+    loads = vbi.MovingLoads(axle_offsets=[0.0], axle_loads=[1e5])
+    with pytest.raises(ValueError, match="moving loads"):
+        vbi.Problem(loads, DECK, speed=40.0, dt=0.002, contact="rigid")
+    with pytest.raises(ValueError, match="contact must be one of"):
+        no_track.replace(contact="glued")
+    # without numerical dissipation the rigid tie's force rings at 2 dt: a warning says so
+    with pytest.warns(vbi.ResolutionWarning, match="rho_inf <= 0.9"):
+        no_track.replace(rho_inf=1.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", vbi.ResolutionWarning)
+        no_track.replace(rho_inf=0.9)
