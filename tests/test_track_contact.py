@@ -149,3 +149,125 @@ def test_what_the_rigid_contact_refuses():
     with warnings.catch_warnings():
         warnings.simplefilter("error", vbi.ResolutionWarning)
         no_track.replace(rho_inf=0.9)
+
+
+# ------------------------------------------------------------------ "loss" and "hertz" with a track
+def test_loss_without_a_lift_off_is_the_linear_crossing_bit_for_bit():
+    outputs = outputs_for(TRACK)
+    linear = vbi.simulate(coach_problem(), PROFILE, outputs=outputs)
+    loss = vbi.simulate(coach_problem(contact="loss"), PROFILE, outputs=outputs)
+    assert loss.solver == "newton" and np.all(loss.newton_iterations == 0)  # the linear start holds
+    assert np.min(loss["contact_force"] + COACH.axle_loads) > 0
+    for name in outputs:
+        np.testing.assert_array_equal(loss[name], linear[name], err_msg=name)
+    np.testing.assert_array_equal(loss.structure_history, linear.structure_history)
+
+
+def test_hertz_tends_to_its_linearised_spring_for_a_small_irregularity():
+    """A quarter car (G = 2.8 kN, k = 2e8 N/m, δ0 = 21 µm) on the track at 10 m/s: the
+    dynamic response to ε·r (the smooth crossing subtracted) under Hertz against the linear
+    spring k = dF/dδ at the static load. The gap is second order: relative to the linear
+    response it falls with ε (measured 1.2e-4 → 1.1e-5 contact force, 4.1e-6 → 4.5e-7
+    mid-span, 4.3e-6 → 5.0e-7 body acceleration from ε = 10 to 1, the dynamic force
+    376 N → 38 N)."""
+    beam = vbi.Beam(6.0, 3e9, 6e3, n_elements=6, damping=0.02)
+    outputs = ["bridge_midspan", "contact_force", "z_s_acc"]
+    profile = vbi.German("low", wavelengths=(1.0, 120.0)).sample(1, rng=2)[0]
+
+    def run(contact, eps):
+        problem = vbi.Problem(vbi.quarter_car(), beam, speed=10.0, contact_stiffness=2e8, dt=0.004,
+                              approach=3.0, taper=3.0, track=TRACK, start="static", rho_inf=0.8,
+                              contact=contact)
+        return vbi.simulate(problem, lambda x: eps * profile(x), outputs=outputs)
+
+    smooth = {c: run(c, 0.0) for c in ("linear", "hertz")}
+    gaps = []
+    for eps in (10.0, 1.0):
+        lin, hz = run("linear", eps), run("hertz", eps)
+        assert hz.newton_iterations.max() >= 1
+        gaps.append({n: relative(hz[n] - smooth["hertz"][n], lin[n] - smooth["linear"][n],
+                                 lin[n] - smooth["linear"][n]) for n in outputs})
+    for name in outputs:
+        assert gaps[0][name] < 3e-4 and 7.0 < gaps[0][name] / gaps[1][name] < 13.0, (name, gaps)
+
+
+def stiff_track(spacing, scale):
+    """Supports ``scale`` times stiffer per metre, track masses ``scale`` times lighter, one
+    rail element per bay."""
+    f = spacing / 0.6
+    return vbi.Track.ballasted(sleeper_spacing=spacing, rail_elements_per_bay=1,
+                               pad_stiffness=6.5e7 * scale * f, ballast_stiffness=1.3775e8 * scale * f,
+                               subballast_stiffness=7.75e7 * scale * f, rail_mass_per_length=121.28 / scale,
+                               sleeper_mass=251.0 / scale * f, ballast_mass=531.4 / scale * f)
+
+
+def dip(x, depth=0.002, length=1.0, at=-5.0):
+    """A 2 mm cosine dip 1 m long on the approach: at 40 m/s the wheel leaves the rail."""
+    s = (np.asarray(x, dtype=float) - at) / length
+    return np.where((s > 0) & (s < 1), -depth * 0.5 * (1 - np.cos(2 * np.pi * s)), 0.0)
+
+
+@pytest.mark.parametrize("contact, cases, last", [
+    ("loss", ((0.1, 1e4), (0.1, 1e6), (0.05, 1e8)), 2e-3),
+    ("hertz", ((0.1, 1e6), (0.05, 1e8)), 1.5e-2)])
+def test_a_wheel_leaving_a_very_stiff_track_is_the_wheel_leaving_rigid_ground(contact, cases, last):
+    """The first flight of the front wheel over the dip (3 m of travel, the approach, the
+    embankment under the track), with the track ever stiffer and denser, against the Newton
+    crossing without a track. Measured, contact force (wheel displacement) relative to
+    its peak: "loss" 11 % (1.9 %), 0.66 % (0.12 %), 0.08 % (0.015 %); "hertz" 7.2 % (0.70 %),
+    0.74 % (0.07 %) — Hertz's landing impacts are sharper, so the rail's remaining
+    compliance matters more."""
+    base = coach_problem(track=None, start="zero", contact=contact, approach=10.0, duration=0.3)
+    x = base.axle_positions[:, 0]
+    window = (x > -5.0) & (x < -2.0)
+    ref = vbi.simulate(base, dip, outputs=["contact_force", "Zw1"])
+    G = COACH.axle_loads[0]
+    F = ref["contact_force"][window, 0]
+    off = np.count_nonzero(F + G <= 0)
+    assert off >= 10  # the wheel flies (23 steps for "loss", 14 for "hertz")
+    errors = []
+    for spacing, scale in cases:
+        res = vbi.simulate(base.replace(track=stiff_track(spacing, scale), start="static"), dip,
+                           outputs=["contact_force", "Zw1"])
+        Ft = res["contact_force"][window, 0]
+        assert abs(np.count_nonzero(Ft + G <= 0) - off) <= 4
+        errors.append((np.abs(Ft - F).max() / np.abs(F).max(),
+                       np.abs(res["Zw1"] - ref["Zw1"])[window].max() / np.abs(ref["Zw1"][window]).max()))
+    errors = np.array(errors)
+    assert np.all(np.diff(errors, axis=0) < 0), errors
+    assert errors[-1, 0] < last and errors[-1, 1] < last / 5, errors
+
+
+def test_monte_carlo_with_a_track_and_contact_loss():
+    """Monte Carlo routes contact="loss" with a track to the Newton track engine; its
+    statistics are those of the direct runs on the same samples."""
+    problem = coach_problem(contact="loss", dt=0.004)
+    spectrum = vbi.German("high")
+    outputs = ["bridge_midspan", "contact_force", "rail@8.3_acc"]
+    stats = vbi.monte_carlo(problem, spectrum, n_samples=4, rng=5, outputs=outputs, batch_size=4,
+                            progress=False)
+    assert stats.info["solver"] == "newton"
+    r, _ = batch_irregularity(problem, spectrum, batch_seeds(5, 1)[0][0], 4)
+    runs = vbi.simulate(problem, r, outputs=outputs)
+    for name in outputs:
+        np.testing.assert_allclose(stats.mean[name], runs[name].mean(axis=0), rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(stats.std[name], runs[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-12)
+
+
+def test_static_start_under_hertz_is_the_hertzian_equilibrium():
+    """The static start under "hertz": the wheels' total load G + F₀ equals C_H·(δ0 + δ)^(3/2)
+    for the compression left by the static state (rail under the wheel minus the wheel)."""
+    from vbi.elements.contact import ContactLaw
+    from vbi.solvers.static_start import static_state
+
+    problem = coach_problem(contact="hertz")
+    s = static_state(problem)
+    structure = problem.track_structure
+    u = structure.contact_columns(0).T @ s.structure
+    delta = u - s.vehicle[list(COACH.wheel_dofs)]
+    law = ContactLaw("hertz", problem.axle_stiffness, COACH.axle_loads)
+    np.testing.assert_allclose(law.force(delta)[0], s.contact_force, rtol=0,
+                               atol=1e-6 * COACH.axle_loads.min())
+    linear = static_state(coach_problem())
+    assert s.residual < 1e-8 and linear.residual < 1e-8  # round-off (measured 1.4e-10, 2.0e-10)
+    assert 0 < np.max(np.abs(s.contact_force - linear.contact_force)) < 1e-2 * COACH.axle_loads.min()
