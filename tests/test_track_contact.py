@@ -4,6 +4,7 @@ import warnings
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_limits
 
 import vbi
 from vbi.solvers.linear import march
@@ -271,3 +272,59 @@ def test_static_start_under_hertz_is_the_hertzian_equilibrium():
     linear = static_state(coach_problem())
     assert s.residual < 1e-8 and linear.residual < 1e-8  # round-off (measured 1.4e-10, 2.0e-10)
     assert 0 < np.max(np.abs(s.contact_force - linear.contact_force)) < 1e-2 * COACH.axle_loads.min()
+
+
+# ------------------------------------------------------------------ traffic on the track
+def two_way_traffic(**kw):
+    """Two quarter cars meeting over a 4 m span on the track, the second braking."""
+    beam = vbi.Beam(4.0, 2.0e9, 5.0e3, n_elements=4, damping=0.02)
+    qc = vbi.quarter_car()
+    traffic = [vbi.Moving(qc, 30.0, start=-1.0),
+               vbi.Moving(qc, 25.0, start=5.0, direction=-1, acceleration=-3.0)]
+    options = dict(contact_stiffness=2.0e8, dt=0.004, taper=1.0, track=TRACK, duration=0.2) | kw
+    return vbi.Problem(traffic, beam, **options)
+
+
+@pytest.mark.parametrize("rho_inf", [1.0, 0.8])
+def test_two_way_traffic_on_the_track_is_the_monolithic_time_varying_system(rho_inf):
+    """Several vehicles (one toward −x, braking) on the track: the direct solver against
+    the whole coupled system solved at once (measured 1.8e-13 and 4.2e-13 of the peak over
+    the full crossing; the first 0.2 s here)."""
+    from test_track_crossing import monolithic_crossing
+
+    from vbi.solvers.excitation import evaluate_profile
+
+    problem = two_way_traffic(rho_inf=rho_inf)
+    profile = vbi.Irregularity().sample(1, rng=1)[0]
+    res = vbi.simulate(problem, profile, outputs=["bridge_midspan", "contact_force"])
+    with threadpool_limits(limits=1):  # 500 × 500 dense solves: threads only contend
+        X = monolithic_crossing(problem, evaluate_profile(problem, profile))
+    Z = res.structure_history
+    assert np.max(np.abs(X[:, problem.vehicle.n_dof:] - Z)) < 1e-11 * np.max(np.abs(Z))
+
+
+def test_traffic_on_the_track_takes_every_contact_and_the_random_methods():
+    profile = vbi.Irregularity().sample(1, rng=1)[0]
+    problem = two_way_traffic(rho_inf=0.8, start="static")
+    linear = vbi.simulate(problem, profile, outputs=["contact_force", "veh2.z_u"])
+    rigid_problem = problem.replace(contact="rigid")
+    rigid = vbi.simulate(rigid_problem, profile, outputs=["contact_force", "veh2.z_u"])
+    x = rigid_problem.axle_positions[:, 1]  # the second car's wheel, toward −x
+    structure = rigid_problem.track_structure
+    B = np.asarray(structure.model.rail_shape_matrix(x).todense())
+    under = np.einsum("jd,jd->j", B, rigid.structure_history[:, :structure.n_track])
+    r = evaluate(rigid_problem, profile)[:, 1]
+    assert np.max(np.abs(rigid["veh2.z_u"] - under - r)) < 1e-12 * np.max(np.abs(rigid["veh2.z_u"]))
+    loss = vbi.simulate(problem.replace(contact="loss"), profile, outputs=["contact_force", "veh2.z_u"])
+    np.testing.assert_array_equal(loss["contact_force"], linear["contact_force"])  # no lift-off here
+    stats = vbi.etdm(problem, vbi.German("low"), outputs=["bridge_midspan", "contact_force"])
+    assert stats.info["method"] == "marching"
+    smooth = vbi.simulate(problem, outputs=["bridge_midspan"])
+    assert np.max(np.abs(stats.mean["bridge_midspan"] - smooth["bridge_midspan"])) <= 1e-12 * np.max(
+        np.abs(smooth["bridge_midspan"]))
+
+
+def evaluate(problem, profile):
+    from vbi.solvers.excitation import evaluate_profile
+
+    return evaluate_profile(problem, profile)

@@ -104,12 +104,22 @@ class _RailColumns:
     """Columns ``K̂⁻¹ e_d`` of the structure's effective stiffness at rail DOFs d, cached.
 
     Each column is computed once, in blocks (the missing DOFs under the axles and the
-    next ``prefetch`` rail nodes ahead of each), kept in the rows of one buffer, and its
-    row is freed once every axle has passed its node; so a crossing costs about two
+    next ``prefetch`` rail nodes ahead of each in its direction of travel), kept in the
+    rows of one buffer, and its row is freed once no axle will need its node again (for
+    one vehicle toward +x: once every axle has passed it); so a crossing costs about two
     solves per rail node of the path instead of n_axles solves per step.
     """
 
     def __init__(self, structure, prefetch: int = 16):
+        problem = structure.problem
+        dofs = structure.contact[0]  # (n + 1, na, 4)
+        #: one vehicle toward +x: the nodes behind the last axle are done with
+        self.monotone = problem.uniform_motion
+        self.ahead = np.where(problem.axle_velocities >= 0, 1, -1)  # (n + 1, na)
+        #: the last step at which some axle needs each DOF (−1: never)
+        self.last_use = np.full(structure.n_dof, -1)
+        steps = np.broadcast_to(np.arange(dofs.shape[0])[:, None, None], dofs.shape)
+        np.maximum.at(self.last_use, dofs.ravel(), steps.ravel())
         self.n = structure.n_dof
         self.solve = structure.integrator.solve
         self.rail_w = structure.model.rail_w
@@ -121,11 +131,22 @@ class _RailColumns:
         self.free: list[int] = []
         self.buffer = np.empty((0, self.n))
 
-    def _fill(self, needed: np.ndarray) -> None:
+    def _fill(self, needed: np.ndarray, j: int) -> None:
         last_node = self.rail_w.size - 1
         wanted = set()
-        for node in np.unique(self.node_of[needed]):
-            ahead = self.rail_w[node:min(node + self.prefetch, last_node) + 1]
+        if self.monotone:
+            starts = np.unique(self.node_of[needed])
+            ranges = [(node, min(node + self.prefetch, last_node)) for node in starts]
+        else:  # each axle's nodes and those ahead of it in its own direction
+            na = self.ahead.shape[1]
+            nodes = self.node_of[needed].reshape(na, -1)
+            ranges = set()
+            for a in range(na):
+                lo, hi = int(nodes[a].min()), int(nodes[a].max())
+                ranges.add((lo, min(hi + self.prefetch, last_node)) if self.ahead[j, a] > 0
+                           else (max(lo - self.prefetch, 0), hi))
+        for lo, hi in ranges:
+            ahead = self.rail_w[lo:hi + 1]
             wanted.update(int(d) for d in np.concatenate([ahead, ahead + 1]))
         block = sorted(d for d in wanted if d not in self.slot)
         unit = np.zeros((len(block), self.n))
@@ -141,15 +162,19 @@ class _RailColumns:
             row = self.free.pop()
             self.buffer[row] = column
             self.slot[d] = row
-        behind = self.node_of[needed].min()  # every axle has passed the nodes before it
-        for d in [d for d in self.slot if self.node_of[d] < behind]:
+        if self.monotone:
+            behind = self.node_of[needed].min()  # every axle has passed the nodes before it
+            done = [d for d in self.slot if self.node_of[d] < behind]
+        else:
+            done = [d for d in self.slot if self.last_use[d] < j]
+        for d in done:
             self.free.append(self.slot.pop(d))
 
-    def matrix(self, dj: np.ndarray, Nj: np.ndarray) -> np.ndarray:
-        """``(n_axles, n_dof)``: K̂⁻¹ Nᵀ for the interpolation ``(dj, Nj)`` of one step."""
+    def matrix(self, dj: np.ndarray, Nj: np.ndarray, j: int) -> np.ndarray:
+        """``(n_axles, n_dof)``: K̂⁻¹ Nᵀ for the interpolation ``(dj, Nj)`` of step j."""
         flat = dj.ravel()
         if any(int(d) not in self.slot for d in flat):
-            self._fill(flat)
+            self._fill(flat, j)
         rows = np.repeat(np.arange(dj.shape[0]), dj.shape[1])
         cols = np.fromiter((self.slot[int(d)] for d in flat), dtype=int, count=flat.size)
         weights = sp.csr_matrix((Nj.ravel(), (rows, cols)), shape=(dj.shape[0], self.buffer.shape[0]))
@@ -243,7 +268,7 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
     observe(0, (y, yd, ydd), (z, zd, zdd), F)
     for j in range(1, n1):
         dj, Nj = dofs[j], N[j]
-        X = columns.matrix(dj, Nj)  # (na, ns): K̂⁻¹ Nᵀ, shared by the batch
+        X = columns.matrix(dj, Nj, j)  # (na, ns): K̂⁻¹ Nᵀ, shared by the batch
         z_pred = st.predict(z, zd, zdd, fs_prev if generalized else None)
         if moving:
             load = np.broadcast_to(-G, (n_batch, na))

@@ -176,7 +176,8 @@ def check_track(track, problem):
     are set): None, or a :class:`vbi.Track`.
 
     The track engine (:mod:`vbi.solvers.track_crossing`) takes every contact
-    (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``) for one vehicle at constant speed.
+    (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``), one vehicle or several
+    (:class:`vbi.Moving`), at constant speed or accelerating.
 
     Parameters
     ----------
@@ -196,8 +197,7 @@ def check_track(track, problem):
         ``track`` is neither None nor a :class:`vbi.Track`.
     NotImplementedError
         What the track engine does not support yet: hysteretic (Bouc–Wen) vehicle
-        elements, several vehicles (:class:`vbi.Moving`) or an acceleration, and
-        ``contact_damping``.
+        elements and ``contact_damping``.
     """
     if track is None:
         return None
@@ -208,9 +208,6 @@ def check_track(track, problem):
         raise NotImplementedError("hysteretic (Bouc–Wen) vehicle elements with a track are not "
                                   "supported yet (the track engine solves the contact forces only); "
                                   "without a track, vbi.simulate(..., solver='newton') takes them")
-    if not problem.uniform_motion:
-        raise NotImplementedError("a track with several vehicles (vbi.Moving) or an acceleration is not "
-                                  "supported yet: one vehicle at constant speed")
     if problem.has_contact_damping:
         raise NotImplementedError("contact_damping with a track is not supported yet; without a track "
                                   "vbi.simulate(..., solver='direct') takes it")
