@@ -328,3 +328,86 @@ def evaluate(problem, profile):
     from vbi.solvers.excitation import evaluate_profile
 
     return evaluate_profile(problem, profile)
+
+
+# ------------------------------------------------------------------ tyre damping on the track
+def damped_monolithic_crossing(problem, r, rdot):
+    """The crossing with contact dashpots as one time-varying system X = [vehicle; structure],
+    integrated by the generalised-α equation itself with dense matrices (the form of
+    ``monolithic_crossing`` in test_track_crossing.py). With d_a = e_w,a − n_a(t) and n′_a the
+    rail's slope under axle a, δ_a = r_a − d_aᵀX and δ̇_a = ṙ_a − d_aᵀẊ + ẋ_a n′_aᵀX, so the
+    contacts add ``c d dᵀ`` to the damping, ``k d dᵀ − c ẋ_a d n′ᵀ`` to the stiffness and
+    ``d (k r + c ṙ) − G n`` to the load. Zero start."""
+    vehicle, structure = problem.vehicle, problem.track_structure
+    nv, ns = vehicle.n_dof, structure.n_dof
+    M = np.zeros((nv + ns, nv + ns))
+    C0, K0 = np.zeros_like(M), np.zeros_like(M)
+    M[:nv, :nv], C0[:nv, :nv], K0[:nv, :nv] = vehicle.M, vehicle.C, vehicle.K
+    M[nv:, nv:], C0[nv:, nv:], K0[nv:, nv:] = (X.toarray() for X in (structure.M, structure.C, structure.K))
+    k, c, G = problem.axle_stiffness, problem.axle_damping, vehicle.axle_loads
+    dofs, _ = structure.contact
+    slopes = structure.contact_slopes
+    xdot = problem.axle_velocities
+    s = problem.scheme
+    am, af, gamma, beta, dt = s["alpha_m"], s["alpha_f"], s["gamma"], s["beta"], problem.dt
+
+    def system(j):
+        C, K, b = C0.copy(), K0.copy(), np.zeros(nv + ns)
+        B = structure.contact_columns(j).toarray()
+        for a in range(vehicle.n_axles):
+            d = np.zeros(nv + ns)
+            d[vehicle.wheel_dofs[a]] = 1.0
+            d[nv:] = -B[:, a]
+            n_slope = np.zeros(nv + ns)
+            np.add.at(n_slope, nv + dofs[j, a], slopes[j, a])
+            C += c[a] * np.outer(d, d)
+            K += k[a] * np.outer(d, d) - c[a] * xdot[j, a] * np.outer(d, n_slope)
+            b += d * (k[a] * r[j, a] + c[a] * rdot[j, a])
+            b[nv:] -= G[a] * B[:, a]
+        return C, K, b
+
+    x, v, a = (np.zeros(nv + ns) for _ in range(3))
+    C_prev, K_prev, _ = system(0)
+    b_prev = np.zeros(nv + ns)
+    X = [x]
+    for j in range(1, problem.n_steps + 1):
+        C, K, b = system(j)
+        x_tilde = x + dt * v + dt**2 * (0.5 - beta) * a
+        v_tilde = v + dt * (1 - gamma) * a
+        lhs = (1 - am) * M + (1 - af) * (gamma * dt * C + beta * dt**2 * K)
+        rhs = ((1 - af) * b + af * b_prev - am * M @ a - (1 - af) * (C @ v_tilde + K @ x_tilde)
+               - af * (C_prev @ v + K_prev @ x))
+        a_new = np.linalg.solve(lhs, rhs)
+        x, v, a = x_tilde + beta * dt**2 * a_new, v_tilde + gamma * dt * a_new, a_new
+        C_prev, K_prev, b_prev = C, K, b
+        X.append(x)
+    return np.array(X)
+
+
+@pytest.mark.parametrize("rho_inf", [1.0, 0.8])
+def test_tyre_damping_on_the_track_is_the_monolithic_time_varying_system(rho_inf):
+    """A quarter car with a tyre dashpot (c = 5e4 N·s/m) on the track: the direct solver
+    (the damped compatibility system of :func:`_damped_forces`, with the convective term
+    of the wheel moving over the deflected rail) against the whole system at once:
+    measured 1.1e-12 (Newmark) and 6.5e-13 (ρ∞ = 0.8) of the peak; leaving out the
+    convective term c·ẋ·w′ would give 6e-5, the undamped crossing 2.2e-2 and 9.5e-3."""
+    from test_track_crossing import monolithic_crossing
+
+    from vbi.solvers.excitation import evaluate_profile_rate
+
+    beam = vbi.Beam(4.0, 2.0e9, 5.0e3, n_elements=4, damping=0.02)
+    problem = vbi.Problem(vbi.quarter_car(), beam, speed=30.0, contact_stiffness=2.0e8, dt=0.004,
+                          approach=1.0, taper=1.0, track=TRACK, rho_inf=rho_inf, contact_damping=5e4,
+                          duration=0.25)
+    profile = vbi.Irregularity().sample(1, rng=6)[0]
+    res = vbi.simulate(problem, profile, outputs=["contact_force"])
+    assert res.solver == "direct"
+    r, rdot = evaluate(problem, profile), evaluate_profile_rate(problem, profile)
+    with threadpool_limits(limits=1):
+        X = damped_monolithic_crossing(problem, r, rdot)
+        undamped = monolithic_crossing(problem.replace(contact_damping=0.0), r)
+    nv = problem.vehicle.n_dof
+    Z = res.structure_history
+    assert np.max(np.abs(X[:, nv:] - Z)) < 1e-11 * np.max(np.abs(Z))
+    # the dashpot matters: the undamped crossing is another one
+    assert np.max(np.abs(undamped[:, nv:] - Z)) > 1e-3 * np.max(np.abs(Z))

@@ -184,7 +184,7 @@ def test_what_a_track_does_not_support_yet_says_so():
                  lambda: vbi.stationary_std(problem, vbi.German("low"), outputs=["body_bounce"])):
         with pytest.raises(NotImplementedError, match="track"):
             call()
-    with pytest.raises(NotImplementedError, match="contact_damping with a track"):
+    with pytest.raises(NotImplementedError, match="start=.static. with contact_damping"):
         problem.replace(contact_damping=1e4)
     with pytest.raises(NotImplementedError, match="Bouc–Wen"):
         problem.replace(vehicle=vbi.vehicle_model("conventional", secondary=vbi.BoucWen()))

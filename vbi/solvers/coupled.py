@@ -32,11 +32,11 @@ from ..track.spectra import Spectrum
 from .crossing import newton_crossing
 from .excitation import evaluate_profile, evaluate_profile_rate
 from .linear import iterate, march
-from .track_crossing import simulate_track
 from .outputs import parse_outputs
 from .problem import Problem
 from .results import SimulationResult
 from .taps import Recorder
+from .track_crossing import simulate_track
 
 __all__ = ["simulate", "SOLVERS", "Engine", "check_engine_options", "check_profile"]
 
@@ -199,7 +199,10 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
     if solver == "newton":
         integer_at_least("max_iterations", options["max_iterations"], 1)
     if problem.track is not None:  # wheels on the rail, the rail on the bridge
-        return simulate_track(problem, profile, solver, outputs,
+        rate_values = None
+        if problem.has_contact_damping:
+            rate_values = _rate_values(problem, profile, profile_slope, evaluate_profile(problem, profile))
+        return simulate_track(problem, profile, solver, outputs, rate_values=rate_values,
                               **(options if solver == "newton" else {}))
     if solver == "newton":
         return newton_crossing(problem, profile, outputs, **options)
@@ -214,16 +217,7 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
     rec = Recorder(problem, specs, r3.shape[0], keep_modal=squeeze)
     rate = None
     if problem.has_contact_damping:
-        if profile_slope is not None:
-            slope = np.asarray(profile_slope, dtype=float)
-            if slope.shape != r.shape:
-                raise ValueError(f"profile_slope must have the shape of the profile values {r.shape}, "
-                                 f"got {slope.shape}")
-            values = np.asarray(profile, dtype=float)  # the values as given (unwindowed)
-            rate_values = (slope * problem.axle_velocities * problem.axle_window
-                           + values * problem.axle_window_rate)
-        else:
-            rate_values = evaluate_profile_rate(problem, profile)
+        rate_values = _rate_values(problem, profile, profile_slope, r)
         rate_values = rate_values[None] if rate_values.ndim == 2 else rate_values
         rate = lambda j: rate_values[:, j]  # noqa: E731
     if solver == "direct" or problem.moving_loads:
@@ -234,3 +228,17 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
                                    options["max_sweeps"])
     return SimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver,
                             sweeps=sweeps, residual=residual, problem=problem, _modal=rec.modal)
+
+
+def _rate_values(problem, profile, profile_slope, r):
+    """The rate of the windowed irregularity at the contact points, d r̃/dt (m/s), shaped as
+    the profile's values ``r``: from ``profile_slope`` (values given as an array) or from
+    the profile itself (:func:`vbi.solvers.excitation.evaluate_profile_rate`)."""
+    if profile_slope is None:
+        return evaluate_profile_rate(problem, profile)
+    slope = np.asarray(profile_slope, dtype=float)
+    if slope.shape != r.shape:
+        raise ValueError(f"profile_slope must have the shape of the profile values {r.shape}, "
+                         f"got {slope.shape}")
+    values = np.asarray(profile, dtype=float)  # the values as given (unwindowed)
+    return slope * problem.axle_velocities * problem.axle_window + values * problem.axle_window_rate

@@ -68,7 +68,7 @@ def march(problem: Problem, excitation: Callable[[int], np.ndarray], n_batch: in
     # the threads that march column chunks or sample batches in parallel)
     with threadpool_limits(limits=1, user_api="blas"):
         if problem.track is not None:  # the wheels on the rail: (q, q̇, q̈) are the structure's states
-            return march_track(problem, excitation, n_batch, observe, gravity)
+            return march_track(problem, excitation, n_batch, observe, gravity, rate=rate)
         if problem.moving_loads:
             return _march_moving_loads(problem, n_batch, observe, gravity)
         if problem.has_contact_damping:

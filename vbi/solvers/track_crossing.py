@@ -201,7 +201,8 @@ def _initial_states(problem, n_batch: int, gravity: bool):
 
 
 def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, observe: Callable,
-                gravity: bool = True, tol: float = 1e-10, max_iterations: int = 50) -> np.ndarray:
+                gravity: bool = True, tol: float = 1e-10, max_iterations: int = 50,
+                rate: Callable[[int], np.ndarray] | None = None) -> np.ndarray:
     """The direct solver with a track, marching a batch step by step.
 
     Same interface as :func:`vbi.solvers.coupled.march`: ``excitation(j)`` gives the
@@ -209,17 +210,53 @@ def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, 
     ``observe(j, (y, ẏ, ÿ), (z, ż, z̈), F)`` is called at j = 0 … n, z the structure's
     states (track DOFs, then the bridge's modal coordinates). ``tol`` and
     ``max_iterations``: Newton's method of ``contact="loss"`` and ``"hertz"`` (the scaled
-    residual ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`).
+    residual ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`). ``rate(j)``:
+    with contact damping, the rate of the windowed irregularity at the contact points,
+    d r̃/dt (m/s), ``(n_batch, n_axles)`` (see :func:`_damped_forces`).
 
     Returns the Newton updates used at each step, ``(n + 1,)`` int (zeros for the linear
     and rigid contacts). ValueError for a nonlinear contact law without gravity (its
-    laws are defined about the static axle loads).
+    laws are defined about the static axle loads), and for contact damping without ``rate``.
     """
+    if problem.has_contact_damping and rate is None:
+        raise ValueError("contact damping needs the rate of the irregularity at the contact points")
     if problem.is_nonlinear and not gravity:
         raise ValueError(f"contact={problem.contact!r} needs the axle loads (gravity=True): its law is "
                          f"defined about the static load G")
     with threadpool_limits(limits=1, user_api="blas"):
-        return _march(problem, excitation, n_batch, observe, gravity, tol, max_iterations)
+        return _march(problem, excitation, n_batch, observe, gravity, tol, max_iterations, rate)
+
+
+def _damped_forces(problem, j, r, rdot, rhs, A, X, dj, states, G):
+    """Contact forces with tyre damping, ``F = k δ + c δ̇``, at step j (column vectors per sample).
+
+    With δ = rhs − A F (as for the linear spring) and the Newmark velocities
+    ``ż_j = a3 z_j + h_z``, ``ẏ_j = a3 y_j + h_y`` (h from the states at t_{j−1}), the
+    compression rate at a contact moving at ẋ_a over the rail, with N′ the slopes of the
+    rail's shape functions under it, is
+
+        δ̇ = a3 (δ − r̃) + N h_z − h_w + dr̃/dt + ẋ ∘ (N′ ẑ − E (G + F)),   E = N′ K̂_s⁻¹ Nᵀ,
+
+    so ``(I + diag(κ) A + diag(c ẋ) E) F = κ ∘ rhs + c ∘ e`` with κ = k + c·a3 and
+    ``e = −a3 r̃ + N h_z − h_w + dr̃/dt + ẋ ∘ (N′ ẑ − E G)`` — the track's form of
+    :func:`vbi.solvers.linear._march_damped`'s system (there N = Φ, N′ = Ψ).
+    """
+    structure = problem.track_structure
+    st = structure.integrator
+    a3, a4, a5 = (st.coefficients.a[i] for i in (3, 4, 5))
+    (y, yd, ydd), (z, zd, zdd), z_pred = states
+    wheel = list(problem.vehicle.wheel_dofs)
+    k, c = problem.axle_stiffness, problem.axle_damping
+    xdot = problem.axle_velocities[j]
+    Nj, Sj = structure.contact[1][j], structure.contact_slopes[j]
+    h_w = -a3 * y[:, wheel] - a4 * yd[:, wheel] - (a5 * ydd[:, wheel] if a5 else 0.0)
+    h_z = -a3 * z[:, dj] - a4 * zd[:, dj] - (a5 * zdd[:, dj] if a5 else 0.0)  # (S, na, 4)
+    E = np.einsum("bak,ak->ab", X[:, dj], Sj)  # rail slope under a per unit load at b
+    e = (-a3 * r + np.einsum("sak,ak->sa", h_z, Nj) - h_w + rdot
+         + xdot * (np.einsum("sak,ak->sa", z_pred[:, dj], Sj) - E @ G))
+    kappa = k + c * a3
+    system = np.eye(k.size) + kappa[:, None] * A + (c * xdot)[:, None] * E
+    return np.linalg.solve(system, (kappa * rhs + c * e).T).T
 
 
 def _contact_newton(j, t, law, rhs, A, system, G, tol, max_iterations):
@@ -239,7 +276,7 @@ def _contact_newton(j, t, law, rhs, A, system, G, tol, max_iterations):
     return F, iterations
 
 
-def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterations=50):
+def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterations=50, rate=None):
     structure = problem.track_structure
     st = structure.integrator
     vehicle = problem.vehicle
@@ -253,6 +290,7 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
     zd, zdd = np.zeros_like(z), np.zeros_like(z)
     generalized = st.alpha_f != 0.0
     iterations = np.zeros(n1, dtype=int)
+    damped = problem.has_contact_damping
     if not moving:
         veh = problem.vehicle_integrator
         wheel = list(vehicle.wheel_dofs)
@@ -276,8 +314,12 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
             y_pred = veh.predict(y, yd, ydd, fv_prev)
             Ds = np.einsum("bak,ak->ab", X[:, dj], Nj)  # rail deflection under a per unit load at b
             u_pred = np.einsum("sak,ak->sa", z_pred[:, dj], Nj)
-            rhs = u_pred - Ds @ G + excitation(j) - y_pred[:, wheel]
-            if law is None:
+            r_j = excitation(j)
+            rhs = u_pred - Ds @ G + r_j - y_pred[:, wheel]
+            if damped:
+                F = _damped_forces(problem, j, r_j, rate(j), rhs, Dv + Ds, X, dj,
+                                   ((y, yd, ydd), (z, zd, zdd), z_pred), G)
+            elif law is None:
                 F = np.linalg.solve(compliance + Dv + Ds, rhs.T).T
             else:
                 F, iterations[j] = _contact_newton(j, problem.t[j], law, rhs, Dv + Ds, compliance + Dv + Ds,
@@ -301,7 +343,7 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
 
 
 def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, tol: float = 1e-10,
-                   max_iterations: int = 50) -> TrackSimulationResult:
+                   max_iterations: int = 50, rate_values: np.ndarray | None = None) -> TrackSimulationResult:
     """:func:`vbi.simulate` for a problem with a track, by the direct solver.
 
     ``solver`` is "direct" for the linear and rigid contacts and "newton" (the same
@@ -310,7 +352,9 @@ def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, 
     direct solver. The whole-process iteration is refused (ValueError): it converges
     only when the structure under the wheels is much stiffer than the contact springs,
     and a track (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty
-    times softer.
+    times softer. ``rate_values``: with contact damping, the rate of the windowed
+    irregularity at the contact points, ``([S,] n + 1, n_axles)`` m/s, as
+    :func:`vbi.simulate` computes it.
     """
     if solver not in ("direct", "newton"):
         raise ValueError(f"solver={solver!r}: with a track only solver='direct' runs (or 'newton' for "
@@ -324,8 +368,12 @@ def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, 
     squeeze = r.ndim == 2
     r3 = r[None] if squeeze else r
     rec = Recorder(problem, specs, r3.shape[0], keep_modal=squeeze)
+    rate = None
+    if rate_values is not None:
+        rate3 = rate_values[None] if rate_values.ndim == 2 else rate_values
+        rate = lambda j: rate3[:, j]  # noqa: E731
     iterations = march_track(problem, lambda j: r3[:, j], r3.shape[0], rec.record, tol=tol,
-                             max_iterations=max_iterations)
+                             max_iterations=max_iterations, rate=rate)
     iterations.setflags(write=False)
     return TrackSimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver, sweeps=1,
                                  residual=0.0, problem=problem, structure_history=rec.modal,

@@ -120,6 +120,16 @@ class TrackStructure:
         N.setflags(write=False)
         return dofs, N
 
+    @cached_property
+    def contact_slopes(self) -> np.ndarray:
+        """``(n + 1, n_axles, 4)``: the rail's slope under axle a at t_j is
+        ``contact_slopes[j, a] @ z[dofs[j, a]]`` (the DOFs of :attr:`contact`), 1/m."""
+        x = self.problem.axle_positions
+        _, S = self.model.rail_interpolation(x.ravel(), derivative=1)
+        S = S.reshape(x.shape + (4,))
+        S.setflags(write=False)
+        return S
+
     def contact_columns(self, j: int) -> sp.csr_matrix:
         """``(n_dof, n_axles)`` sparse: the load vectors of unit upward forces on the rail
         under each axle at t_j (the transposed interpolation rows)."""
@@ -176,8 +186,9 @@ def check_track(track, problem):
     are set): None, or a :class:`vbi.Track`.
 
     The track engine (:mod:`vbi.solvers.track_crossing`) takes every contact
-    (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``), one vehicle or several
-    (:class:`vbi.Moving`), at constant speed or accelerating.
+    (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``) and ``contact_damping`` (with the
+    linear spring), one vehicle or several (:class:`vbi.Moving`), at constant speed or
+    accelerating.
 
     Parameters
     ----------
@@ -197,7 +208,7 @@ def check_track(track, problem):
         ``track`` is neither None nor a :class:`vbi.Track`.
     NotImplementedError
         What the track engine does not support yet: hysteretic (Bouc–Wen) vehicle
-        elements and ``contact_damping``.
+        elements.
     """
     if track is None:
         return None
@@ -208,9 +219,6 @@ def check_track(track, problem):
         raise NotImplementedError("hysteretic (Bouc–Wen) vehicle elements with a track are not "
                                   "supported yet (the track engine solves the contact forces only); "
                                   "without a track, vbi.simulate(..., solver='newton') takes them")
-    if problem.has_contact_damping:
-        raise NotImplementedError("contact_damping with a track is not supported yet; without a track "
-                                  "vbi.simulate(..., solver='direct') takes it")
     return track
 
 

@@ -113,7 +113,7 @@ class TrackModel:
         """Position of the last sleeper and rail node, m."""
         return float(self.rail_x[-1])
 
-    def rail_interpolation(self, x) -> tuple[np.ndarray, np.ndarray]:
+    def rail_interpolation(self, x, derivative: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Hermite interpolation of the rail at points ``x`` (m, 1-D).
 
         Returns ``(dofs, N)``, each ``(n_points, 4)``: the deflection at ``x[p]`` is
@@ -124,6 +124,9 @@ class TrackModel:
         ----------
         x : array_like
             m, 1-D, on the model's rail.
+        derivative : {0, 1}
+            0: the deflection (default); 1: the slope dw/dx (N then holds the shape
+            functions' x-derivatives, 1/m for the deflection DOFs).
 
         Returns
         -------
@@ -139,7 +142,9 @@ class TrackModel:
         n_el = self.rail_x.size - 1
         s = (x - self.x_start) / le
         e = np.clip(np.floor(s).astype(int), 0, n_el - 1)
-        N = hermite_shape_functions(np.clip(s - e, 0.0, 1.0), le)
+        if derivative not in (0, 1):
+            raise ValueError(f"derivative must be 0 (deflection) or 1 (slope), got {derivative!r}")
+        N = hermite_shape_functions(np.clip(s - e, 0.0, 1.0), le, derivative)
         w0, w1 = self.rail_w[e], self.rail_w[e + 1]
         return np.stack([w0, w0 + 1, w1, w1 + 1], axis=-1), N
 
