@@ -17,7 +17,11 @@ Measured, each in a fresh interpreter (``--case``) so that its peak resident mem
 * Monte Carlo, N samples in one batch (``vbi.monte_carlo(..., solver="direct")``).
 
 Printed: the structure's size (DOFs: track, modes), the time per step, and the slowdown
-against the crossing without a track. Nothing is asserted.
+against the crossing without a track. A second table: one crossing of the coach over one
+span with each contact law (``contact="linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``), with
+the track against without (the Newton crossing for "loss" and "hertz"), the Newton updates
+summed over the steps and the steps at which some wheel is off the rail. Nothing is
+asserted.
 
 Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE]
 """
@@ -31,7 +35,7 @@ import sys
 import _benchutil as bu
 
 
-def build(n_cars: int, n_spans: int, track: bool):
+def build(n_cars: int, n_spans: int, track: bool, contact: str = "linear"):
     import vbi
 
     coach = vbi.vehicle_model("conventional")
@@ -41,13 +45,13 @@ def build(n_cars: int, n_spans: int, track: bool):
                                 continuous=False, n_elements_per_span=20))
     extra = dict(track=vbi.Track.ballasted(), start="static") if track else {}
     problem = vbi.Problem(vehicle, bridge, speed=300 / 3.6, contact_stiffness=vbi.PAPER["k"].value,
-                          dt=0.0025, approach=100.0, taper=20.0, **extra)
+                          dt=0.0025, approach=100.0, taper=20.0, contact=contact, **extra)
     point = "bridge_midspan" if n_spans == 1 else "span3_midspan"
     outputs = [point, point + "_acc", "contact_force"]
     return problem, vbi.German("low", wavelengths=(1.0, 120.0)), outputs
 
 
-def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
+def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int, contact: str = "linear") -> dict:
     """One analysis in this process; prints a JSON line (times, peak memory, sizes)."""
     import resource
     import time
@@ -57,7 +61,7 @@ def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
 
     warnings.simplefilter("ignore", vbi.ResolutionWarning)
     t0 = time.perf_counter()
-    problem, spectrum, outputs = build(n_cars, n_spans, track)
+    problem, spectrum, outputs = build(n_cars, n_spans, track, contact)
     structure = problem.track_structure
     sizes = {}
     if structure is not None:
@@ -69,37 +73,43 @@ def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
 
         r, _ = batch_irregularity(problem, spectrum, batch_seeds(0, 1)[0][0], 1)
     t0 = time.perf_counter()
+    extra = {}
     if kind == "simulate":
-        vbi.simulate(problem, r[0], solver="direct", outputs=outputs)
+        res = vbi.simulate(problem, r[0], solver="newton" if problem.is_nonlinear else "direct",
+                           outputs=outputs)
+        iterations = getattr(res, "newton_iterations", None)
+        extra = {"newton": 0 if iterations is None else int(iterations.sum()),
+                 "off": int(((res["contact_force"] + problem.vehicle.axle_loads) <= 0).any(axis=1).sum())}
     else:
         vbi.monte_carlo(problem, spectrum, n_samples=n, seed=0, solver="direct", outputs=outputs,
                         batch_size=n, progress=False)
     elapsed = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     out = {"build": t_build, "elapsed": elapsed, "peak": peak, "n_steps": problem.n_steps,
-           "n_axles": problem.vehicle.n_axles, **sizes}
+           "n_axles": problem.vehicle.n_axles, **sizes, **extra}
     print(json.dumps(out))
     return out
 
 
-def fresh(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
+def fresh(kind: str, n_cars: int, n_spans: int, track: bool, n: int, contact: str = "linear") -> dict:
     out = subprocess.run([sys.executable, __file__, "--case", kind, str(n_cars), str(n_spans),
-                          str(int(track)), str(n)], capture_output=True, text=True, check=True)
+                          str(int(track)), str(n), contact], capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
     p = bu.parser(__doc__.splitlines()[0])
-    p.add_argument("--case", nargs=5, help=argparse_help())
+    p.add_argument("--case", nargs=6, help=argparse_help())
+    p.add_argument("--contact-only", action="store_true", help="only the table of contact laws")
     args = p.parse_args()
     if args.case:
-        kind, n_cars, n_spans, track, n = args.case
-        run_case(kind, int(n_cars), int(n_spans), bool(int(track)), int(n))
+        kind, n_cars, n_spans, track, n, contact = args.case
+        run_case(kind, int(n_cars), int(n_spans), bool(int(track)), int(n), contact)
         return
     report = bu.Report(args.markdown)
     report.line(bu.machine_line())
     n_mc = 50 if args.quick else 100
-    cases = [(1, 1), (8, 1)] + ([] if args.quick else [(8, 5)])
+    cases = [] if args.contact_only else [(1, 1), (8, 1)] + ([] if args.quick else [(8, 5)])
     rows = []
     for n_cars, n_spans in cases:
         for kind, n in (("simulate", 1), ("monte_carlo", n_mc)):
@@ -114,15 +124,27 @@ def main() -> None:
                          f"{with_track['elapsed'] / with_track['n_steps'] * 1e3:.3g} ms",
                          f"{with_track['elapsed'] / without['elapsed']:.1f}",
                          bu.fmt_mib(without["peak"]), bu.fmt_mib(with_track["peak"])])
-    report.heading("Crossings with and without a ballasted track (300 km/h, Δt = 0.0025 s)")
-    report.table(["case", "analysis", "steps", "DOFs (track + modes)", "build", "no track", "track",
-                  "per step", "slowdown", "peak mem, no track", "peak mem, track"], rows)
+    if rows:
+        report.heading("Crossings with and without a ballasted track (300 km/h, Δt = 0.0025 s)")
+        report.table(["case", "analysis", "steps", "DOFs (track + modes)", "build", "no track", "track",
+                      "per step", "slowdown", "peak mem, no track", "peak mem, track"], rows)
+    rows = []
+    linear = None
+    for contact in ("linear", "rigid", "loss", "hertz"):
+        res = {track: fresh("simulate", 1, 1, track, 1, contact) for track in (False, True)}
+        linear = res[True]["elapsed"] if linear is None else linear
+        rows.append([contact, res[True]["n_steps"], bu.fmt_s(res[False]["elapsed"]),
+                     bu.fmt_s(res[True]["elapsed"]), f"{res[True]['elapsed'] / linear:.2f}",
+                     res[False]["newton"], res[True]["newton"], res[False]["off"], res[True]["off"]])
+    report.heading("One coach over one 32 m span: each contact law, with and without the track")
+    report.table(["contact", "steps", "no track", "track", "track / linear track", "Newton, no track",
+                  "Newton, track", "steps off, no track", "steps off, track"], rows)
     report.line(f"load(1 min) at the end = {bu.load_average():.2f}")
     report.write(args.out)
 
 
 def argparse_help() -> str:
-    return "internal: KIND N_CARS N_SPANS TRACK N (one case in this process)"
+    return "internal: KIND N_CARS N_SPANS TRACK N CONTACT (one case in this process)"
 
 
 if __name__ == "__main__":
