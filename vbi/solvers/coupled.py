@@ -126,8 +126,11 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
         :func:`vbi.etdm`, :func:`vbi.pem` or :func:`vbi.monte_carlo`.) Before this release
         ``profile=``, still accepted with a DeprecationWarning.
     solver : {"iteration", "direct", "newton"}, optional
-        The engine (:data:`SOLVERS`); default ``"iteration"`` for a linear problem and
-        ``"newton"`` for a nonlinear one (the only engine that solves it).
+        The engine (:data:`SOLVERS`); default ``"iteration"`` for a linear problem,
+        ``"direct"`` with a track, tyre damping or ``contact="rigid"``, and ``"newton"``
+        for a nonlinear one (the only engine that solves it; with a track, the track
+        engine with Newton's method on the contact forces,
+        :mod:`vbi.solvers.track_crossing`).
     outputs : iterable of str, optional
         Response names (see :mod:`vbi.solvers.outputs`); default every DOF, its
         acceleration, the body aliases, mid-span deflection and acceleration, and the

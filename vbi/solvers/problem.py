@@ -121,14 +121,18 @@ class Problem(Immutable):
         The track between wheel and deck (:mod:`vbi.solvers.track_structure`): one
         continuous rail over the approach, the bridge and an exit length, on pads,
         sleepers and ballast; the contact spring acts between wheel and rail. Default
-        None: the wheel on the deck, and rigid ground off it. With a track the linear
-        contact, linear vehicles and one vehicle at constant speed are supported, by
-        :func:`vbi.simulate` and :func:`vbi.monte_carlo` (``solver="direct"``), marching
-        ETDM and PEM.
+        None: the wheel on the deck, and rigid ground off it. With a track every contact
+        law ("linear", "rigid", "loss", "hertz"), ``contact_damping``, several vehicles
+        and an acceleration are supported, by :func:`vbi.simulate` and
+        :func:`vbi.monte_carlo` (``solver="direct"``, or ``"newton"`` for "loss" and
+        "hertz"), and for the linear ones marching ETDM and PEM; Bouc–Wen vehicle
+        elements are not yet (NotImplementedError).
     start : {"zero", "static"}
         "zero" (default): the paper's zero initial state with every load at t_0 zero.
         "static": the static equilibrium of the whole coupled system under the axle loads
-        at t_0, at rest (:mod:`vbi.solvers.static_start`).
+        at t_0, at rest (:mod:`vbi.solvers.static_start`; under "hertz" the Hertzian
+        one). Not yet with ``contact_damping``, nor, without a track, with a nonlinear
+        contact law or Bouc–Wen elements (NotImplementedError).
     max_frequency : float or {"en1991"}, optional
         Keep the bridge modes up to this frequency, Hz (:meth:`vbi.Bridge.modes_up_to`),
         instead of giving ``n_modes`` (not both). ``"en1991"`` is EN 1991-2's cut-off
@@ -169,7 +173,8 @@ class Problem(Immutable):
         deck's velocity, the deck's slope times the axle speed and the rate at which the
         wheel climbs the profile, ``ẋ_i·r′``, with the taper window's own rate. Solved by
         ``solver="direct"`` (the default then) and by every random method (dense ETDM with
-        the rate terms in its explicit map).
+        the rate terms in its explicit map). With a track the deck is the rail: its
+        velocity and slope under the wheel (:mod:`vbi.solvers.track_crossing`).
 
     With several vehicles or an acceleration, every method (simulate, ETDM, PEM, Monte
     Carlo) follows the axles' positions ``x_i(t_j)``; the taper window follows each

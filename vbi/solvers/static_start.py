@@ -19,6 +19,12 @@ solved here in the least-squares sense: a vehicle DOF without any static stiffne
 holds with zero acceleration, and generalised-α sees them as the loads of t_0). The
 response to the irregularity is unchanged: by linearity it is the zero-start response,
 added to the static state.
+
+Contact laws: ``contact="rigid"`` drops k⁻¹ (the wheel rests on the deflected rail or
+deck exactly); "loss" is the linear state as long as every wheel carries load; "hertz"
+replaces the spring's compression F/k in the contact rows by the law's,
+``((G + F)/C_H)^(2/3) − δ0`` (:mod:`vbi.elements.contact`), solved by Newton's method
+from the linear state (a few iterations: F₀ is small against G).
 """
 
 from __future__ import annotations

@@ -277,8 +277,9 @@ def monte_carlo(problem: Problem, irregularity=None, *,
         release ``seed=``, still accepted with a DeprecationWarning.
     solver : {"iteration", "direct", "newton"}, optional
         Engine of :func:`vbi.simulate`; default ``"iteration"`` (the paper's Monte Carlo
-        uses the whole-process iteration) for a linear problem, ``"newton"`` for a
-        nonlinear one.
+        uses the whole-process iteration) for a linear problem, ``"direct"`` for one with a
+        track, tyre damping or ``contact="rigid"``, ``"newton"`` for a nonlinear one (with
+        a track: the track engine's Newton on the contact forces).
     outputs : iterable of str, optional
         Response names (see :mod:`vbi.solvers.outputs`).
     batch_size : int
