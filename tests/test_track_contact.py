@@ -436,3 +436,18 @@ def test_tyre_damping_on_the_track_in_the_random_methods():
     runs = vbi.simulate(problem, r, outputs=outputs, profile_slope=slope)
     for name in outputs:
         np.testing.assert_allclose(mc.std[name], runs[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-15)
+
+
+def test_engines_that_put_the_wheels_on_the_deck_refuse_a_track():
+    from vbi.solvers.crossing import newton_crossing
+
+    problem = coach_problem(contact="loss", dt=0.004)
+    for call in (lambda: newton_crossing(problem, PROFILE),
+                 lambda: vbi.reduced_monte_carlo(problem, vbi.German("low"), n_samples=2, rng=0),
+                 lambda: vbi.etdm(problem, vbi.German("low"), linearization="gaussian")):
+        with pytest.raises((ValueError, NotImplementedError), match="track|linearise"):
+            call()
+    with pytest.raises(ValueError, match="solver='newton'"):
+        vbi.simulate(problem, PROFILE, solver="direct")
+    with pytest.raises(ValueError, match="needs the axle loads"):
+        march(problem, lambda j: np.zeros((1, 4)), 1, lambda *a: None, gravity=False)

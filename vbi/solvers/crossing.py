@@ -134,12 +134,17 @@ class CrossingModel:
     Raises
     ------
     ValueError
-        For a problem of moving loads (a nonlinear crossing needs wheels).
+        For a problem of moving loads (a nonlinear crossing needs wheels), or with a track
+        (its wheels act on the rail: :func:`vbi.simulate` runs the track engine).
     """
 
     def __init__(self, problem: Problem):
         if problem.moving_loads:
             raise ValueError("a nonlinear crossing needs a vehicle with wheels, not moving loads")
+        if problem.track is not None:
+            raise ValueError("this Newton crossing puts the wheels on the deck; a problem with a track is "
+                             "solved by vbi.simulate and vbi.monte_carlo (the track engine, "
+                             "vbi.solvers.track_crossing)")
         self.problem = problem
         vehicle = problem.vehicle
         self.elements = vehicle.elements
