@@ -35,10 +35,10 @@ def relative(a, b, ref):
 
 
 # ------------------------------------------------------------------ rigid contact
-@pytest.mark.parametrize("with_track", [True, False])
-def test_rigid_wheel_follows_rail_plus_irregularity_exactly(with_track):
-    problem = coach_problem(track=TRACK if with_track else None, contact="rigid",
-                            start="static" if with_track else "zero")
+@pytest.mark.parametrize("with_track, start", [(True, "static"), (True, "zero"), (False, "zero"),
+                                               (False, "static")])
+def test_rigid_wheel_follows_rail_plus_irregularity_exactly(with_track, start):
+    problem = coach_problem(track=TRACK if with_track else None, contact="rigid", start=start)
     res = vbi.simulate(problem, PROFILE, outputs=OUTPUTS)
     assert res.solver == "direct"
     x = problem.axle_positions

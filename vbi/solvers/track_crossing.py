@@ -32,6 +32,12 @@ Contact laws (:class:`vbi.Problem` ``contact=``), the same as without a track:
   started from the linear solution clipped at −G: where no wheel leaves the rail under
   "loss" that start is the answer, and the crossing equals "linear" bit for bit.
 
+Tyre damping (``contact_damping``) adds ``c δ̇`` to the linear spring, δ̇ holding the
+rail's velocity and the convective term ẋ·w′ of the wheel moving over the deflected rail
+(:func:`_damped_forces`). Several vehicles (:class:`vbi.Moving`) and accelerations need
+nothing more than their contact positions x_i(t_j); the cache of K̂⁻¹ columns follows
+each axle in its own direction.
+
 Starts: zero (the paper's: every load at t_0 zero) or ``start="static"``, the static
 equilibrium of the coupled system (:mod:`vbi.solvers.static_start`).
 """
