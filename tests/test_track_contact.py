@@ -144,6 +144,8 @@ def test_what_the_rigid_contact_refuses():
         vbi.Problem(loads, DECK, speed=40.0, dt=0.002, contact="rigid")
     with pytest.raises(ValueError, match="contact must be one of"):
         no_track.replace(contact="glued")
+    with pytest.raises(NotImplementedError, match="Bouc–Wen"):
+        vbi.paper_problem(dt=0.01, contact="rigid", rho_inf=0.8, secondary=vbi.BoucWen())
     # without numerical dissipation the rigid tie's force rings at 2 dt: a warning says so
     with pytest.warns(vbi.ResolutionWarning, match="rho_inf <= 0.9"):
         no_track.replace(rho_inf=1.0)

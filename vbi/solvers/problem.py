@@ -286,6 +286,11 @@ class Problem(Immutable):
             check_scheme(**scheme)
         self.rho_inf = float(rho_inf)
         self.contact = _check_contact(contact, vehicle)
+        if self.contact == "rigid" and getattr(vehicle, "elements", ()):
+            raise NotImplementedError("contact='rigid' with hysteretic (Bouc–Wen) vehicle elements is not "
+                                      "supported: the Newton crossing solves contact springs; use "
+                                      "contact='linear' with a large contact_stiffness (the gap to the rigid "
+                                      "tie falls like 1/k)")
         if np.ndim(contact_damping) == 0:
             self.contact_damping = nonnegative("contact_damping", contact_damping, "N·s/m")
         else:
@@ -807,7 +812,7 @@ def paper_problem(model: str = "simplified", speed: float | None = None, dt: flo
         Generalised-α spectral radius (the paper: 1, average-acceleration Newmark).
     secondary, primary : vbi.BoucWen, optional
         Hysteretic secondary (primary) suspensions, see :func:`vbi.vehicle_model`.
-    contact : {"linear", "loss", "hertz"}
+    contact : {"linear", "loss", "hertz", "rigid"}
         Wheel–rail contact law, see :class:`Problem`.
     max_frequency : float or {"en1991"}, optional
         Keep the beam's modes up to this frequency, Hz, see :class:`Problem`. Default
