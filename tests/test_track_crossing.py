@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from threadpoolctl import threadpool_limits
 
 import vbi
 from vbi.solvers.sparse_newmark import SparseNewmark
@@ -333,7 +334,8 @@ def test_direct_solver_with_a_track_is_the_monolithic_time_varying_system(rho_in
     profile = vbi.Irregularity().sample(1, rng=4)[0]
     res = vbi.simulate(problem, profile, solver="direct", outputs=["contact_force", "z_s_acc", "rail@2.1"])
     r = problem.irregularity_window[:, None] * profile(problem.axle_positions)
-    X = monolithic_crossing(problem, r)
+    with threadpool_limits(limits=1):  # dense solves of a few hundred unknowns: threads only contend
+        X = monolithic_crossing(problem, r)
     nv = problem.vehicle.n_dof
     structure = problem.track_structure
     B = structure.contact_columns
