@@ -26,8 +26,8 @@ from threadpoolctl import threadpool_limits
 
 from .problem import Problem
 from .static_start import static_initial_states
-from .track_crossing import march_track
 from .taps import Recorder
+from .track_crossing import march_track
 
 __all__ = ["march", "iterate", "contact_blocks"]
 

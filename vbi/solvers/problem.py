@@ -214,7 +214,8 @@ class Problem(Immutable):
             entry = -nonnegative("approach", approach, "m")  # the front axle's x at t = 0
             traffic = (Moving(vehicle, positive("speed", speed, "m/s"), entry, 1, acceleration),)
         elif isinstance(vehicle, Sequence) and not isinstance(vehicle, str):
-            defaults = (("speed", speed, None), ("acceleration", acceleration, 0.0), ("approach", approach, 0.0))
+            defaults = (("speed", speed, None), ("acceleration", acceleration, 0.0),
+                        ("approach", approach, 0.0))
             given = [name for name, value, default in defaults if value != default]
             if given:
                 raise ValueError(f"{given} apply to one vehicle; with several (vbi.Moving) each has its "
