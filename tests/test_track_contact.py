@@ -64,7 +64,7 @@ def test_a_stiff_contact_spring_tends_to_the_rigid_contact_like_one_over_k(with_
     1.44e-6 … 1.44e-9, contact force 3.2e-4 … 3.2e-7, the rail under a wheel 2.6e-5 …
     2.6e-8; without: mid-span 6.7e-7 … 7.0e-10, contact force 9.6e-2 … 1.0e-4 (the
     wheel on the deck is stiffer, so the spring's compliance matters more). Each decade
-    of k divides every gap by 9.2 … 10.1: the error is O(1/k)."""
+    of k divides every gap by 9.3 … 10.0: the error is O(1/k)."""
     track = TRACK if with_track else None
     start = "static" if with_track else "zero"
     outputs = outputs_for(track)
