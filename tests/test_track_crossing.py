@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from threadpoolctl import threadpool_limits
 
 import vbi
 from vbi.solvers.sparse_newmark import SparseNewmark
@@ -184,8 +185,10 @@ def test_what_a_track_does_not_support_yet_says_so():
                  lambda: vbi.stationary_std(problem, vbi.German("low"), outputs=["body_bounce"])):
         with pytest.raises(NotImplementedError, match="track"):
             call()
-    with pytest.raises(NotImplementedError, match="contact='loss' with a track"):
-        problem.replace(contact="loss")
+    with pytest.raises(NotImplementedError, match="start=.static. with contact_damping"):
+        problem.replace(contact_damping=1e4)
+    with pytest.raises(NotImplementedError, match="Bouc–Wen"):
+        problem.replace(vehicle=vbi.vehicle_model("conventional", secondary=vbi.BoucWen()))
     with pytest.raises(TypeError, match="vbi.Track"):
         problem.replace(track="ballasted")
     with pytest.raises(ValueError, match="start must be one of"):
@@ -331,7 +334,8 @@ def test_direct_solver_with_a_track_is_the_monolithic_time_varying_system(rho_in
     profile = vbi.Irregularity().sample(1, rng=4)[0]
     res = vbi.simulate(problem, profile, solver="direct", outputs=["contact_force", "z_s_acc", "rail@2.1"])
     r = problem.irregularity_window[:, None] * profile(problem.axle_positions)
-    X = monolithic_crossing(problem, r)
+    with threadpool_limits(limits=1):  # dense solves of a few hundred unknowns: threads only contend
+        X = monolithic_crossing(problem, r)
     nv = problem.vehicle.n_dof
     structure = problem.track_structure
     B = structure.contact_columns

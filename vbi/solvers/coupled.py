@@ -32,11 +32,11 @@ from ..track.spectra import Spectrum
 from .crossing import newton_crossing
 from .excitation import evaluate_profile, evaluate_profile_rate
 from .linear import iterate, march
-from .track_crossing import simulate_track
 from .outputs import parse_outputs
 from .problem import Problem
 from .results import SimulationResult
 from .taps import Recorder
+from .track_crossing import simulate_track
 
 __all__ = ["simulate", "SOLVERS", "Engine", "check_engine_options", "check_profile"]
 
@@ -126,8 +126,11 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
         :func:`vbi.etdm`, :func:`vbi.pem` or :func:`vbi.monte_carlo`.) Before this release
         ``profile=``, still accepted with a DeprecationWarning.
     solver : {"iteration", "direct", "newton"}, optional
-        The engine (:data:`SOLVERS`); default ``"iteration"`` for a linear problem and
-        ``"newton"`` for a nonlinear one (the only engine that solves it).
+        The engine (:data:`SOLVERS`); default ``"iteration"`` for a linear problem,
+        ``"direct"`` with a track, tyre damping or ``contact="rigid"``, and ``"newton"``
+        for a nonlinear one (the only engine that solves it; with a track, the track
+        engine with Newton's method on the contact forces,
+        :mod:`vbi.solvers.track_crossing`).
     outputs : iterable of str, optional
         Response names (see :mod:`vbi.solvers.outputs`); default every DOF, its
         acceleration, the body aliases, mid-span deflection and acceleration, and the
@@ -177,8 +180,12 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
     profile = irregularity
     if solver is None:
         solver = ("newton" if problem.is_nonlinear
-                  else "direct" if problem.has_contact_damping or problem.track is not None
+                  else "direct" if (problem.has_contact_damping or problem.track is not None
+                                    or problem.contact == "rigid")
                   else "iteration")
+    if problem.contact == "rigid" and solver == "iteration":
+        raise ValueError("contact='rigid' is solved by solver='direct' (the default then), not by the "
+                         "whole-process iteration, whose vehicle sweep rides on contact springs")
     if problem.has_contact_damping and solver != "direct":
         raise ValueError(f"contact_damping (tyre damping) is solved by solver='direct', not {solver!r}")
     choice("solver", solver, tuple(SOLVERS))
@@ -194,9 +201,14 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
         positive("tol", options["tol"])
     if solver == "newton":
         integer_at_least("max_iterations", options["max_iterations"], 1)
-        return newton_crossing(problem, profile, outputs, **options)
     if problem.track is not None:  # wheels on the rail, the rail on the bridge
-        return simulate_track(problem, profile, solver, outputs)
+        rate_values = None
+        if problem.has_contact_damping:
+            rate_values = _rate_values(problem, profile, profile_slope, evaluate_profile(problem, profile))
+        return simulate_track(problem, profile, solver, outputs, rate_values=rate_values,
+                              **(options if solver == "newton" else {}))
+    if solver == "newton":
+        return newton_crossing(problem, profile, outputs, **options)
     if solver == "iteration":
         if not 0 < options["relaxation"] <= 1:
             raise ValueError(f"relaxation must be in (0, 1], got {options['relaxation']!r}")
@@ -208,16 +220,7 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
     rec = Recorder(problem, specs, r3.shape[0], keep_modal=squeeze)
     rate = None
     if problem.has_contact_damping:
-        if profile_slope is not None:
-            slope = np.asarray(profile_slope, dtype=float)
-            if slope.shape != r.shape:
-                raise ValueError(f"profile_slope must have the shape of the profile values {r.shape}, "
-                                 f"got {slope.shape}")
-            values = np.asarray(profile, dtype=float)  # the values as given (unwindowed)
-            rate_values = (slope * problem.axle_velocities * problem.axle_window
-                           + values * problem.axle_window_rate)
-        else:
-            rate_values = evaluate_profile_rate(problem, profile)
+        rate_values = _rate_values(problem, profile, profile_slope, r)
         rate_values = rate_values[None] if rate_values.ndim == 2 else rate_values
         rate = lambda j: rate_values[:, j]  # noqa: E731
     if solver == "direct" or problem.moving_loads:
@@ -228,3 +231,17 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
                                    options["max_sweeps"])
     return SimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver,
                             sweeps=sweeps, residual=residual, problem=problem, _modal=rec.modal)
+
+
+def _rate_values(problem, profile, profile_slope, r):
+    """The rate of the windowed irregularity at the contact points, d r̃/dt (m/s), shaped as
+    the profile's values ``r``: from ``profile_slope`` (values given as an array) or from
+    the profile itself (:func:`vbi.solvers.excitation.evaluate_profile_rate`)."""
+    if profile_slope is None:
+        return evaluate_profile_rate(problem, profile)
+    slope = np.asarray(profile_slope, dtype=float)
+    if slope.shape != r.shape:
+        raise ValueError(f"profile_slope must have the shape of the profile values {r.shape}, "
+                         f"got {slope.shape}")
+    values = np.asarray(profile, dtype=float)  # the values as given (unwindowed)
+    return slope * problem.axle_velocities * problem.axle_window + values * problem.axle_window_rate

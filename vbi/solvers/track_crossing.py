@@ -18,6 +18,26 @@ cached while axles pass it), the contact forces from the (n_axles × n_axles) co
 finished. (Zhang & Xia's whole-process iteration is not offered with a track: it
 converges only when the structure is much stiffer than the contact springs.)
 
+Contact laws (:class:`vbi.Problem` ``contact=``), the same as without a track:
+
+* ``"linear"``: the compatibility system above;
+* ``"rigid"``: the same system without ``k⁻¹``, ``(W K̂_v⁻¹ L_v + D_s) F_j = rhs``: the
+  wheel's displacement is the rail's under it plus r at every t_j (the wheel's mass joins
+  the rail's discrete equations; the convective terms of a moving contact are those the
+  time-varying interpolation N_j gives);
+* ``"loss"`` and ``"hertz"`` (:class:`vbi.elements.contact.ContactLaw`): the compression
+  is linear in the forces, ``δ_j = rhs − A F_j`` with ``A = W K̂_v⁻¹ L_v + D_s``, and
+  ``F_j = F_law(δ_j)`` is solved by the batched Newton's method of
+  :mod:`vbi.solvers.newton` (n_axles unknowns per sample, Jacobian ``I + diag(F′) A``),
+  started from the linear solution clipped at −G: where no wheel leaves the rail under
+  "loss" that start is the answer, and the crossing equals "linear" bit for bit.
+
+Tyre damping (``contact_damping``) adds ``c δ̇`` to the linear spring, δ̇ holding the
+rail's velocity and the convective term ẋ·w′ of the wheel moving over the deflected rail
+(:func:`_damped_forces`). Several vehicles (:class:`vbi.Moving`) and accelerations need
+nothing more than their contact positions x_i(t_j); the cache of K̂⁻¹ columns follows
+each axle in its own direction.
+
 Starts: zero (the paper's: every load at t_0 zero) or ``start="static"``, the static
 equilibrium of the coupled system (:mod:`vbi.solvers.static_start`).
 """
@@ -31,11 +51,13 @@ import numpy as np
 import scipy.sparse as sp
 from threadpoolctl import threadpool_limits
 
+from ..elements.contact import ContactLaw
 from .excitation import evaluate_profile
-from .results import SimulationResult
-from .taps import Recorder
+from .newton import newton, raise_not_converged
 from .outputs import parse_outputs
+from .results import SimulationResult
 from .static_start import static_state
+from .taps import Recorder
 
 __all__ = ["march_track", "simulate_track", "TrackSimulationResult"]
 
@@ -44,9 +66,22 @@ __all__ = ["march_track", "simulate_track", "TrackSimulationResult"]
 class TrackSimulationResult(SimulationResult):
     """A :class:`vbi.SimulationResult` of a crossing with a track; single (unbatched)
     runs keep the structure's states, for :meth:`rail_displacement` and
-    :meth:`bridge_displacement` at any point."""
+    :meth:`bridge_displacement` at any point.
+
+    Parameters
+    ----------
+    t, histories, solver, sweeps, residual, problem
+        As for :class:`vbi.SimulationResult`.
+    structure_history : (n + 1, n_dof) ndarray, optional
+        The structure's states z (track DOFs, then the bridge's modal coordinates) of a
+        single run; None for a batch.
+    newton_iterations : (n + 1,) int ndarray, optional
+        With ``contact="loss"`` or ``"hertz"``: Newton updates used at each step (the most
+        any sample needed; 0 where the linear start was the answer). None otherwise.
+    """
 
     structure_history: np.ndarray | None = None
+    newton_iterations: np.ndarray | None = None
 
     def _history(self) -> np.ndarray:
         if self.structure_history is None:
@@ -75,12 +110,22 @@ class _RailColumns:
     """Columns ``K̂⁻¹ e_d`` of the structure's effective stiffness at rail DOFs d, cached.
 
     Each column is computed once, in blocks (the missing DOFs under the axles and the
-    next ``prefetch`` rail nodes ahead of each), kept in the rows of one buffer, and its
-    row is freed once every axle has passed its node; so a crossing costs about two
+    next ``prefetch`` rail nodes ahead of each in its direction of travel), kept in the
+    rows of one buffer, and its row is freed once no axle will need its node again (for
+    one vehicle toward +x: once every axle has passed it); so a crossing costs about two
     solves per rail node of the path instead of n_axles solves per step.
     """
 
     def __init__(self, structure, prefetch: int = 16):
+        problem = structure.problem
+        dofs = structure.contact[0]  # (n + 1, na, 4)
+        #: one vehicle toward +x: the nodes behind the last axle are done with
+        self.monotone = problem.uniform_motion
+        self.ahead = np.where(problem.axle_velocities >= 0, 1, -1)  # (n + 1, na)
+        #: the last step at which some axle needs each DOF (−1: never)
+        self.last_use = np.full(structure.n_dof, -1)
+        steps = np.broadcast_to(np.arange(dofs.shape[0])[:, None, None], dofs.shape)
+        np.maximum.at(self.last_use, dofs.ravel(), steps.ravel())
         self.n = structure.n_dof
         self.solve = structure.integrator.solve
         self.rail_w = structure.model.rail_w
@@ -92,11 +137,22 @@ class _RailColumns:
         self.free: list[int] = []
         self.buffer = np.empty((0, self.n))
 
-    def _fill(self, needed: np.ndarray) -> None:
+    def _fill(self, needed: np.ndarray, j: int) -> None:
         last_node = self.rail_w.size - 1
         wanted = set()
-        for node in np.unique(self.node_of[needed]):
-            ahead = self.rail_w[node:min(node + self.prefetch, last_node) + 1]
+        if self.monotone:
+            starts = np.unique(self.node_of[needed])
+            ranges = [(node, min(node + self.prefetch, last_node)) for node in starts]
+        else:  # each axle's nodes and those ahead of it in its own direction
+            na = self.ahead.shape[1]
+            nodes = self.node_of[needed].reshape(na, -1)
+            ranges = set()
+            for a in range(na):
+                lo, hi = int(nodes[a].min()), int(nodes[a].max())
+                ranges.add((lo, min(hi + self.prefetch, last_node)) if self.ahead[j, a] > 0
+                           else (max(lo - self.prefetch, 0), hi))
+        for lo, hi in ranges:
+            ahead = self.rail_w[lo:hi + 1]
             wanted.update(int(d) for d in np.concatenate([ahead, ahead + 1]))
         block = sorted(d for d in wanted if d not in self.slot)
         unit = np.zeros((len(block), self.n))
@@ -112,15 +168,19 @@ class _RailColumns:
             row = self.free.pop()
             self.buffer[row] = column
             self.slot[d] = row
-        behind = self.node_of[needed].min()  # every axle has passed the nodes before it
-        for d in [d for d in self.slot if self.node_of[d] < behind]:
+        if self.monotone:
+            behind = self.node_of[needed].min()  # every axle has passed the nodes before it
+            done = [d for d in self.slot if self.node_of[d] < behind]
+        else:
+            done = [d for d in self.slot if self.last_use[d] < j]
+        for d in done:
             self.free.append(self.slot.pop(d))
 
-    def matrix(self, dj: np.ndarray, Nj: np.ndarray) -> np.ndarray:
-        """``(n_axles, n_dof)``: K̂⁻¹ Nᵀ for the interpolation ``(dj, Nj)`` of one step."""
+    def matrix(self, dj: np.ndarray, Nj: np.ndarray, j: int) -> np.ndarray:
+        """``(n_axles, n_dof)``: K̂⁻¹ Nᵀ for the interpolation ``(dj, Nj)`` of step j."""
         flat = dj.ravel()
         if any(int(d) not in self.slot for d in flat):
-            self._fill(flat)
+            self._fill(flat, j)
         rows = np.repeat(np.arange(dj.shape[0]), dj.shape[1])
         cols = np.fromiter((self.slot[int(d)] for d in flat), dtype=int, count=flat.size)
         weights = sp.csr_matrix((Nj.ravel(), (rows, cols)), shape=(dj.shape[0], self.buffer.shape[0]))
@@ -147,19 +207,82 @@ def _initial_states(problem, n_batch: int, gravity: bool):
 
 
 def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, observe: Callable,
-                gravity: bool = True) -> None:
+                gravity: bool = True, tol: float = 1e-10, max_iterations: int = 50,
+                rate: Callable[[int], np.ndarray] | None = None) -> np.ndarray:
     """The direct solver with a track, marching a batch step by step.
 
     Same interface as :func:`vbi.solvers.coupled.march`: ``excitation(j)`` gives the
     (windowed) irregularity at the contact points at t_j, ``(n_batch, n_axles)``;
     ``observe(j, (y, ẏ, ÿ), (z, ż, z̈), F)`` is called at j = 0 … n, z the structure's
-    states (track DOFs, then the bridge's modal coordinates).
+    states (track DOFs, then the bridge's modal coordinates). ``tol`` and
+    ``max_iterations``: Newton's method of ``contact="loss"`` and ``"hertz"`` (the scaled
+    residual ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`). ``rate(j)``:
+    with contact damping, the rate of the windowed irregularity at the contact points,
+    d r̃/dt (m/s), ``(n_batch, n_axles)`` (see :func:`_damped_forces`).
+
+    Returns the Newton updates used at each step, ``(n + 1,)`` int (zeros for the linear
+    and rigid contacts). ValueError for a nonlinear contact law without gravity (its
+    laws are defined about the static axle loads), and for contact damping without ``rate``.
     """
+    if problem.has_contact_damping and rate is None:
+        raise ValueError("contact damping needs the rate of the irregularity at the contact points")
+    if problem.is_nonlinear and not gravity:
+        raise ValueError(f"contact={problem.contact!r} needs the axle loads (gravity=True): its law is "
+                         f"defined about the static load G")
     with threadpool_limits(limits=1, user_api="blas"):
-        _march(problem, excitation, n_batch, observe, gravity)
+        return _march(problem, excitation, n_batch, observe, gravity, tol, max_iterations, rate)
 
 
-def _march(problem, excitation, n_batch, observe, gravity):
+def _damped_forces(problem, j, r, rdot, rhs, A, X, dj, states, G):
+    """Contact forces with tyre damping, ``F = k δ + c δ̇``, at step j (column vectors per sample).
+
+    With δ = rhs − A F (as for the linear spring) and the Newmark velocities
+    ``ż_j = a3 z_j + h_z``, ``ẏ_j = a3 y_j + h_y`` (h from the states at t_{j−1}), the
+    compression rate at a contact moving at ẋ_a over the rail, with N′ the slopes of the
+    rail's shape functions under it, is
+
+        δ̇ = a3 (δ − r̃) + N h_z − h_w + dr̃/dt + ẋ ∘ (N′ ẑ − E (G + F)),   E = N′ K̂_s⁻¹ Nᵀ,
+
+    so ``(I + diag(κ) A + diag(c ẋ) E) F = κ ∘ rhs + c ∘ e`` with κ = k + c·a3 and
+    ``e = −a3 r̃ + N h_z − h_w + dr̃/dt + ẋ ∘ (N′ ẑ − E G)`` — the track's form of
+    :func:`vbi.solvers.linear._march_damped`'s system (there N = Φ, N′ = Ψ).
+    """
+    structure = problem.track_structure
+    st = structure.integrator
+    a3, a4, a5 = (st.coefficients.a[i] for i in (3, 4, 5))
+    (y, yd, ydd), (z, zd, zdd), z_pred = states
+    wheel = list(problem.vehicle.wheel_dofs)
+    k, c = problem.axle_stiffness, problem.axle_damping
+    xdot = problem.axle_velocities[j]
+    Nj, Sj = structure.contact[1][j], structure.contact_slopes[j]
+    h_w = -a3 * y[:, wheel] - a4 * yd[:, wheel] - (a5 * ydd[:, wheel] if a5 else 0.0)
+    h_z = -a3 * z[:, dj] - a4 * zd[:, dj] - (a5 * zdd[:, dj] if a5 else 0.0)  # (S, na, 4)
+    E = np.einsum("bak,ak->ab", X[:, dj], Sj)  # rail slope under a per unit load at b
+    e = (-a3 * r + np.einsum("sak,ak->sa", h_z, Nj) - h_w + rdot
+         + xdot * (np.einsum("sak,ak->sa", z_pred[:, dj], Sj) - E @ G))
+    kappa = k + c * a3
+    system = np.eye(k.size) + kappa[:, None] * A + (c * xdot)[:, None] * E
+    return np.linalg.solve(system, (kappa * rhs + c * e).T).T
+
+
+def _contact_newton(j, t, law, rhs, A, system, G, tol, max_iterations):
+    """Contact forces ``F = F_law(rhs − F Aᵀ)`` of a batch at step j (module notes), by Newton."""
+    na = A.shape[0]
+    eye = np.eye(na)
+    F0 = np.maximum(np.linalg.solve(system, rhs.T).T, -G)  # the linear solution, clipped
+
+    def evaluate(x, sel, jacobian=True):
+        Fl, dF = law.force(rhs[sel] - x @ A.T)
+        return x - Fl, eye[None] + dF[:, :, None] * A[None], np.zeros((x.shape[0], 0))
+
+    def fail(active, err, iterations):
+        raise_not_converged(j, t, active, err, tol, max_iterations, iterations)
+
+    F, _, iterations, _ = newton(evaluate, F0, G, tol, max_iterations, fail)
+    return F, iterations
+
+
+def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterations=50, rate=None):
     structure = problem.track_structure
     st = structure.integrator
     vehicle = problem.vehicle
@@ -172,10 +295,14 @@ def _march(problem, excitation, n_batch, observe, gravity):
     yd, ydd = np.zeros_like(y), np.zeros_like(y)
     zd, zdd = np.zeros_like(z), np.zeros_like(z)
     generalized = st.alpha_f != 0.0
+    iterations = np.zeros(n1, dtype=int)
+    damped = problem.has_contact_damping
     if not moving:
         veh = problem.vehicle_integrator
         wheel = list(vehicle.wheel_dofs)
-        k = problem.axle_stiffness
+        compliance = np.diag(problem.contact_compliance)  # 1/k; 0 for the rigid contact
+        law = (ContactLaw(problem.contact, problem.axle_stiffness, vehicle.axle_loads)
+               if problem.is_nonlinear else None)
         Dv = veh.Khat_inv[np.ix_(wheel, wheel)]
         veh_gain = veh.Khat_inv[:, wheel].T
         fv_prev = None
@@ -185,7 +312,7 @@ def _march(problem, excitation, n_batch, observe, gravity):
     observe(0, (y, yd, ydd), (z, zd, zdd), F)
     for j in range(1, n1):
         dj, Nj = dofs[j], N[j]
-        X = columns.matrix(dj, Nj)  # (na, ns): K̂⁻¹ Nᵀ, shared by the batch
+        X = columns.matrix(dj, Nj, j)  # (na, ns): K̂⁻¹ Nᵀ, shared by the batch
         z_pred = st.predict(z, zd, zdd, fs_prev if generalized else None)
         if moving:
             load = np.broadcast_to(-G, (n_batch, na))
@@ -193,8 +320,16 @@ def _march(problem, excitation, n_batch, observe, gravity):
             y_pred = veh.predict(y, yd, ydd, fv_prev)
             Ds = np.einsum("bak,ak->ab", X[:, dj], Nj)  # rail deflection under a per unit load at b
             u_pred = np.einsum("sak,ak->sa", z_pred[:, dj], Nj)
-            rhs = u_pred - Ds @ G + excitation(j) - y_pred[:, wheel]
-            F = np.linalg.solve(np.diag(1.0 / k) + Dv + Ds, rhs.T).T
+            r_j = excitation(j)
+            rhs = u_pred - Ds @ G + r_j - y_pred[:, wheel]
+            if damped:
+                F = _damped_forces(problem, j, r_j, rate(j), rhs, Dv + Ds, X, dj,
+                                   ((y, yd, ydd), (z, zd, zdd), z_pred), G)
+            elif law is None:
+                F = np.linalg.solve(compliance + Dv + Ds, rhs.T).T
+            else:
+                F, iterations[j] = _contact_newton(j, problem.t[j], law, rhs, Dv + Ds, compliance + Dv + Ds,
+                                                   G, tol, max_iterations)
             y_new = y_pred + F @ veh_gain
             yd, ydd = veh.finish(y_new, y, yd, ydd)
             y = y_new
@@ -210,24 +345,43 @@ def _march(problem, excitation, n_batch, observe, gravity):
             for c in range(4):  # the rail loads at t_j, for step j + 1
                 np.add.at(fs_prev, (slice(None), dj[:, c]), load * Nj[:, c])
         observe(j, (y, yd, ydd), (z, zd, zdd), F)
+    return iterations
 
 
-def simulate_track(problem, profile=None, solver: str = "direct", outputs=None) -> TrackSimulationResult:
+def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, tol: float = 1e-10,
+                   max_iterations: int = 50, rate_values: np.ndarray | None = None) -> TrackSimulationResult:
     """:func:`vbi.simulate` for a problem with a track, by the direct solver.
 
-    The whole-process iteration is refused (ValueError): it converges only when the
-    structure under the wheels is much stiffer than the contact springs, and a track
-    (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty times softer.
+    ``solver`` is "direct" for the linear and rigid contacts and "newton" (the same
+    direct solver, with Newton's method on the contact forces in every step; ``tol``,
+    ``max_iterations``) for "loss" and "hertz"; "newton" on a linear problem is the
+    direct solver. The whole-process iteration is refused (ValueError): it converges
+    only when the structure under the wheels is much stiffer than the contact springs,
+    and a track (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty
+    times softer. ``rate_values``: with contact damping, the rate of the windowed
+    irregularity at the contact points, ``([S,] n + 1, n_axles)`` m/s, as
+    :func:`vbi.simulate` computes it.
     """
-    if solver != "direct":
-        raise ValueError(f"solver={solver!r}: with a track only solver='direct' runs (the whole-process "
-                         f"iteration diverges: the contact springs are much stiffer than the track)")
+    if solver not in ("direct", "newton"):
+        raise ValueError(f"solver={solver!r}: with a track only solver='direct' runs (or 'newton' for "
+                         f"contact='loss' or 'hertz'; the whole-process iteration diverges: the contact "
+                         f"springs are much stiffer than the track)")
+    if problem.is_nonlinear and solver != "newton":
+        raise ValueError(f"contact={problem.contact!r} with a track is solved by solver='newton' (the "
+                         f"default for it), not {solver!r}")
     specs = parse_outputs(problem, outputs)
     r = evaluate_profile(problem, profile)
     squeeze = r.ndim == 2
     r3 = r[None] if squeeze else r
     rec = Recorder(problem, specs, r3.shape[0], keep_modal=squeeze)
-    march_track(problem, lambda j: r3[:, j], r3.shape[0], rec.record)
+    rate = None
+    if rate_values is not None:
+        rate3 = rate_values[None] if rate_values.ndim == 2 else rate_values
+        rate = lambda j: rate3[:, j]  # noqa: E731
+    iterations = march_track(problem, lambda j: r3[:, j], r3.shape[0], rec.record, tol=tol,
+                             max_iterations=max_iterations, rate=rate)
+    iterations.setflags(write=False)
     return TrackSimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver, sweeps=1,
-                                 residual=0.0, problem=problem, structure_history=rec.modal)
+                                 residual=0.0, problem=problem, structure_history=rec.modal,
+                                 newton_iterations=iterations if problem.is_nonlinear else None)
 

@@ -120,6 +120,16 @@ class TrackStructure:
         N.setflags(write=False)
         return dofs, N
 
+    @cached_property
+    def contact_slopes(self) -> np.ndarray:
+        """``(n + 1, n_axles, 4)``: the rail's slope under axle a at t_j is
+        ``contact_slopes[j, a] @ z[dofs[j, a]]`` (the DOFs of :attr:`contact`), 1/m."""
+        x = self.problem.axle_positions
+        _, S = self.model.rail_interpolation(x.ravel(), derivative=1)
+        S = S.reshape(x.shape + (4,))
+        S.setflags(write=False)
+        return S
+
     def contact_columns(self, j: int) -> sp.csr_matrix:
         """``(n_dof, n_axles)`` sparse: the load vectors of unit upward forces on the rail
         under each axle at t_j (the transposed interpolation rows)."""
@@ -173,33 +183,72 @@ class TrackStructure:
 
 def check_track(track, problem):
     """``track`` checked for ``problem`` (a :class:`vbi.Problem` whose vehicle and contact
-    are set): None, or a :class:`vbi.Track` with what the track engine supports yet —
-    the linear contact and linear vehicles."""
+    are set): None, or a :class:`vbi.Track`.
+
+    The track engine (:mod:`vbi.solvers.track_crossing`) takes every contact
+    (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``) and ``contact_damping`` (with the
+    linear spring), one vehicle or several (:class:`vbi.Moving`), at constant speed or
+    accelerating.
+
+    Parameters
+    ----------
+    track : vbi.Track or None
+        The track given to the problem.
+    problem : vbi.Problem
+        The problem being built (its vehicle, contact, traffic and damping set).
+
+    Returns
+    -------
+    vbi.Track or None
+        ``track``.
+
+    Raises
+    ------
+    TypeError
+        ``track`` is neither None nor a :class:`vbi.Track`.
+    NotImplementedError
+        What the track engine does not support yet: hysteretic (Bouc–Wen) vehicle
+        elements.
+    """
     if track is None:
         return None
     if not isinstance(track, Track):
         raise TypeError(f"track must be None or a vbi.Track (e.g. vbi.Track.ballasted()), got "
                         f"{type(track).__name__}")
-    if problem.contact != "linear":
-        raise NotImplementedError(f"contact={problem.contact!r} with a track is not supported yet: only "
-                                  f"the linear wheel–rail spring (contact='linear')")
-    if problem.is_nonlinear:
+    if getattr(problem.vehicle, "elements", ()):
         raise NotImplementedError("hysteretic (Bouc–Wen) vehicle elements with a track are not "
-                                  "supported yet")
-    if not problem.uniform_motion:
-        raise NotImplementedError("a track with several vehicles (vbi.Moving) or an acceleration is not "
-                                  "supported yet: one vehicle at constant speed")
-    if problem.has_contact_damping:
-        raise NotImplementedError("contact_damping with a track is not supported yet")
+                                  "supported yet (the track engine solves the contact forces only); "
+                                  "without a track, vbi.simulate(..., solver='newton') takes them")
     return track
 
 
 def refuse_track(problem, what: str) -> None:
-    """NotImplementedError when ``problem`` has a track: ``what`` does not support it yet."""
+    """Refuse what the engines without the coupled march do not support yet.
+
+    The explicit map (dense ETDM) and the stationary vehicle response call it: neither
+    takes a track, nor the rigid contact (both are built on the contact springs' 1/k).
+
+    Parameters
+    ----------
+    problem : vbi.Problem
+        The problem to check.
+    what : str
+        The engine, for the message.
+
+    Raises
+    ------
+    NotImplementedError
+        When ``problem`` has a track or ``contact="rigid"``, naming the methods that do
+        take it.
+    """
     if getattr(problem, "track", None) is not None:
         raise NotImplementedError(
             f"{what} with a track is not supported yet; vbi.simulate and vbi.monte_carlo "
             f"(solver='direct'), marching ETDM and vbi.pem are")
+    if getattr(problem, "contact", None) == "rigid":
+        raise NotImplementedError(
+            f"{what} with contact='rigid' is not supported (it is built on the contact springs); "
+            f"vbi.simulate and vbi.monte_carlo (solver='direct'), marching ETDM and vbi.pem take it")
 
 
 def parse_track_output(problem, name: str, base: str, order: int) -> OutputSpec | None:

@@ -277,8 +277,9 @@ def monte_carlo(problem: Problem, irregularity=None, *,
         release ``seed=``, still accepted with a DeprecationWarning.
     solver : {"iteration", "direct", "newton"}, optional
         Engine of :func:`vbi.simulate`; default ``"iteration"`` (the paper's Monte Carlo
-        uses the whole-process iteration) for a linear problem, ``"newton"`` for a
-        nonlinear one.
+        uses the whole-process iteration) for a linear problem, ``"direct"`` for one with a
+        track, tyre damping or ``contact="rigid"``, ``"newton"`` for a nonlinear one (with
+        a track: the track engine's Newton on the contact forces).
     outputs : iterable of str, optional
         Response names (see :mod:`vbi.solvers.outputs`).
     batch_size : int
@@ -330,7 +331,10 @@ def monte_carlo(problem: Problem, irregularity=None, *,
     n_samples = integer_at_least("n_samples", n_samples, 2)
     batch_size = integer_at_least("batch_size", batch_size, 1)
     if solver is None:
-        solver = "newton" if problem.is_nonlinear else "direct" if problem.has_contact_damping else "iteration"
+        solver = ("newton" if problem.is_nonlinear
+                  else "direct" if (problem.has_contact_damping or problem.track is not None
+                                    or problem.contact == "rigid")
+                  else "iteration")
     choice("solver", solver, tuple(SOLVERS))
     check_engine_options("monte_carlo", SOLVERS, solver, solver_options,
                          valid=tuple(inspect.signature(monte_carlo).parameters))
