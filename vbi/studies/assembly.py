@@ -1,4 +1,5 @@
-"""Assembly of a sweep's points into one labelled xarray Dataset."""
+"""Assembly of a sweep's per-point Datasets into one labelled xarray Dataset (``xr.concat``
+along the grid's dimensions, after each point is put on the common time axis)."""
 
 from __future__ import annotations
 
@@ -23,14 +24,14 @@ _TIME_AXIS_TEXT = {
 TIME_AXES = ("auto", "union", "resample")
 
 
-def _time_axis(records, time_axis: str):
+def _time_axis(points, time_axis: str):
     """The common time axis and, per point, how its instants map onto it.
 
     Returns ``(t_axis, placement)`` with ``placement[p]`` either an index array (the
-    point's instants are instants of the axis) or None (the point is interpolated).
+    point's instants are instants of the axis, to 1 ns) or None (the point is interpolated).
     """
-    times = [r["dt"] * np.arange(r["n_steps"] + 1) for r in records]
-    dts = np.array([r["dt"] for r in records])
+    times = [np.asarray(p["time"].values, dtype=np.float64) for p in points]
+    dts = np.array([float(p["time_step"]) for p in points])
     same_dt = np.all(np.abs(dts - dts[0]) <= 1e-12 * dts[0])
     if time_axis == "union" or (time_axis == "auto" and same_dt):
         # the union of every point's instants (1 ns resolution)
@@ -43,28 +44,84 @@ def _time_axis(records, time_axis: str):
     dt = float(dts.min())
     end = max(t[-1] for t in times)
     t_axis = dt * np.arange(int(np.floor(end / dt * (1 + 1e-12))) + 1)
-    placement = [np.arange(t.size) if abs(r["dt"] - dt) <= 1e-12 * dt else None
-                 for t, r in zip(times, records)]
+    placement = [np.arange(t.size) if abs(d - dt) <= 1e-12 * dt else None for t, d in zip(times, dts)]
     return t_axis, placement
 
 
-def _place(target, p, where, t_axis, rec_t, values, cols):
-    """Put one point's history into ``target[p]``: at its instants, or interpolated."""
+def _peaks(point, outputs, n_sigma):
+    """The peaks over time of one point's statistics, at its own instants."""
+    peaks = {}
+    for name in outputs:
+        mu, sd = point[f"{name}_mean"].values, point[f"{name}_std"].values
+        edims = point[f"{name}_std"].dims[1:]
+        what = output_attributes(name)["long_name"]
+        u = point[f"{name}_std"].attrs["units"]
+        peaks[f"{name}_peak_std"] = (edims, sd.max(axis=0), {
+            "units": u, "long_name": f"peak over time of the standard deviation of {what}"})
+        peaks[f"{name}_peak_mean"] = (edims, np.abs(mu).max(axis=0), {
+            "units": u, "long_name": f"peak over time of |mean| of {what}"})
+        peaks[f"{name}_peak"] = (edims, (np.abs(mu) + n_sigma * sd).max(axis=0), {
+            "units": u, "long_name": f"peak over time of |mean| + {n_sigma:g} std of {what}"})
+    return peaks
+
+
+def _on_common_axes(point, where, t_axis, axle):
+    """One point's Dataset on the sweep's ``time`` (and ``axle``) axis: at its instants
+    (relabelled by the axis's values, within 1 ns) or linearly interpolated between them;
+    NaN where it has no value. The values at its instants are its own, bit for bit."""
+    time_attrs = dict(point["time"].attrs)
     if where is not None:
-        target[(p, where, *cols)] = values
-        return
-    inside = t_axis <= rec_t[-1] * (1 + 1e-12)
-    flat = values.reshape(values.shape[0], -1)
-    out = np.stack([np.interp(t_axis[inside], rec_t, flat[:, j]) for j in range(flat.shape[1])], axis=1)
-    target[(p, np.flatnonzero(inside), *cols)] = out.reshape((-1, *values.shape[1:]))
+        point = point.assign_coords(time=("time", t_axis[where], time_attrs))
+    else:
+        rec_t = point["time"].values
+        new_t = t_axis[t_axis <= rec_t[-1] * (1 + 1e-12)]
+        moved = {}
+        for name, var in point.data_vars.items():
+            if "time" not in var.dims:
+                continue
+            var = var.transpose("time", ...)
+            flat = var.values.reshape(rec_t.size, -1)
+            out = np.stack([np.interp(new_t, rec_t, flat[:, j]) for j in range(flat.shape[1])], axis=1)
+            moved[name] = (var.dims, out.reshape((new_t.size, *var.shape[1:])), var.attrs)
+        point = point.drop_dims("time").assign_coords(time=("time", new_t, time_attrs)).assign(moved)
+    indexers = {"time": t_axis}
+    if axle is not None and "axle" in point.dims:
+        indexers["axle"] = axle
+    return point.reindex(indexers)
 
 
-def _problem_attributes(records, gdims, shape):
+def _concat(xr, blocks, dims, shape):
+    """The points' Datasets (in grid order) concatenated along the grid's dimensions."""
+    if len(dims) > 1:
+        size = len(blocks) // shape[0]
+        blocks = [_concat(xr, blocks[i * size:(i + 1) * size], dims[1:], shape[1:]) for i in range(shape[0])]
+    return xr.concat(blocks, dim=dims[0], data_vars="all", coords="all", compat="equals", join="exact",
+                     combine_attrs="drop_conflicts")
+
+
+def _car_coordinate(points, gdims, shape, n_axle):
+    """The ``car`` of every axle: one coordinate along ``axle`` when the points agree,
+    else a per-point one (0 where a point has no such axle); None without trains."""
+    cars = [p["car"].values if "car" in p.coords else None for p in points]
+    if all(c is None for c in cars):
+        return None
+    attrs = {"long_name": "car of the axle (1 first)"}
+    if all(c is not None and c.shape == cars[0].shape and np.array_equal(c, cars[0]) for c in cars):
+        return ("axle", np.pad(cars[0], (0, n_axle - cars[0].size)), attrs)
+    table = np.zeros((len(points), n_axle), dtype=np.int64)
+    for i, c in enumerate(cars):
+        if c is not None:
+            table[i, :c.size] = c
+    return (gdims + ("axle",), table.reshape(shape + (n_axle,)),
+            {"long_name": "car of the axle (1 first; 0: the point has no such axle or no cars)"})
+
+
+def _problem_attributes(points, gdims, shape):
     """The problems' inputs: a Dataset attribute each when every point has the same value,
     else ``"varies: see coordinate problem_<name>"`` and a per-point coordinate (JSON)."""
     import json
 
-    described = [json.loads(r.get("problem", "{}")) for r in records]
+    described = [json.loads(p.attrs.get("provenance", "{}")) for p in points]
     keys = sorted(set().union(*described)) if described else []
     attrs, coords = {}, {}
     for key in keys:
@@ -83,89 +140,90 @@ def _problem_attributes(records, gdims, shape):
     return attrs, coords
 
 
-def assemble(xr, grid: SweepGrid, records, method, outputs, options, n_sigma, build, units,
+def assemble(xr, grid: SweepGrid, points, method, outputs, options, n_sigma, build, units,
              time_axis: str = "auto"):
-    """The sweep's records as one labelled Dataset (see :mod:`vbi.studies.sweeps`).
+    """The sweep's per-point Datasets as one labelled Dataset (see :mod:`vbi.studies.sweeps`).
 
-    ``time_axis``: "auto" (the points' common instants when every point has the same Δt,
-    else "resample"), "union" (the union of every point's instants j·Δt, NaN where a point
-    has none) or "resample" (one grid at the finest Δt; coarser points linearly
-    interpolated between their instants).
+    Each point's Dataset (:func:`vbi.studies.points.point_dataset`) is put on the common
+    ``time`` axis (at its instants, or interpolated), given its peaks over time, and the
+    points are concatenated along the grid's dimensions (``xr.concat``, exact joins): its
+    values, variables' attributes (where the points agree) and scalar coordinates (per-point
+    coordinates then) are the points' own; the Dataset's attributes are the sweep's.
+
+    Parameters
+    ----------
+    xr : module
+        xarray.
+    grid : SweepGrid
+        The grid.
+    points : sequence of xarray.Dataset
+        The points' Datasets, in the grid's order; not modified.
+    method : str
+        The analysis ("etdm", "pem", "mcs").
+    outputs : sequence of str
+        The outputs.
+    options : mapping
+        The analysis's options under their stored names.
+    n_sigma : float
+        k of the ``<output>_peak`` variables.
+    build : callable
+        The build, for its label.
+    units : mapping name → str
+        ``units`` of the grid coordinates.
+    time_axis : {"auto", "union", "resample"}
+        "auto" (the points' common instants when every point has the same Δt, else
+        "resample"), "union" (the union of every point's instants j·Δt, NaN where a point
+        has none) or "resample" (one grid at the finest Δt; coarser points linearly
+        interpolated between their instants).
+
+    Returns
+    -------
+    xarray.Dataset
+
+    Raises
+    ------
+    ValueError
+        A grid name that collides with a result variable.
     """
     from .._version import __version__
 
-    n_points = len(grid.points)
-    t_axis, where = _time_axis(records, time_axis)
-    record_times = [r["dt"] * np.arange(r["n_steps"] + 1) for r in records]
-    n_axle = max((r["mean"][k].shape[1] for r in records for k in outputs if r["mean"][k].ndim == 2),
-                 default=0)
+    t_axis, where = _time_axis(points, time_axis)
+    n_axle = max((p.sizes.get("axle", 0) for p in points), default=0)
+    axle = np.arange(1, n_axle + 1, dtype=np.int64) if n_axle else None
     shape = grid.shape
     gdims = tuple(grid.dims)
-    data = {}
-    for name in outputs:
-        per_axle = records[0]["mean"][name].ndim == 2
-        extra = (n_axle,) if per_axle else ()
-        edims = ("axle",) if per_axle else ()
-        base = output_attributes(name)
-        mean = np.full((n_points, t_axis.size, *extra), np.nan)
-        std = np.full_like(mean, np.nan)
-        peaks = {k: np.full((n_points, *extra), np.nan) for k in ("peak_std", "peak_mean", "peak")}
-        for p, rec in enumerate(records):
-            mu, sd = rec["mean"][name], rec["std"][name]
-            cols = () if not per_axle else (slice(0, mu.shape[1]),)
-            _place(mean, p, where[p], t_axis, record_times[p], mu, cols)
-            _place(std, p, where[p], t_axis, record_times[p], sd, cols)
-            peaks["peak_std"][(p, *cols)] = sd.max(axis=0)
-            peaks["peak_mean"][(p, *cols)] = np.abs(mu).max(axis=0)
-            peaks["peak"][(p, *cols)] = (np.abs(mu) + n_sigma * sd).max(axis=0)
-        what = base["long_name"]
-        u = base["units"]
-        data[f"{name}_mean"] = (gdims + ("time",) + edims, mean.reshape(shape + mean.shape[1:]),
-                                {"units": u, "long_name": f"mean of {what}"})
-        data[f"{name}_std"] = (gdims + ("time",) + edims, std.reshape(shape + std.shape[1:]),
-                               {"units": u, "long_name": f"standard deviation of {what}"})
-        data[f"{name}_peak_std"] = (gdims + edims, peaks["peak_std"].reshape(shape + extra),
-                                    {"units": u,
-                                     "long_name": f"peak over time of the standard deviation of {what}"})
-        data[f"{name}_peak_mean"] = (gdims + edims, peaks["peak_mean"].reshape(shape + extra),
-                                     {"units": u, "long_name": f"peak over time of |mean| of {what}"})
-        data[f"{name}_peak"] = (gdims + edims, peaks["peak"].reshape(shape + extra),
-                                {"units": u,
-                                 "long_name": f"peak over time of |mean| + {n_sigma:g} std of {what}"})
-    for name in data:
+    names = [f"{name}_{kind}" for name in outputs
+             for kind in ("mean", "std", "peak_std", "peak_mean", "peak")]
+    for name in names:
         if name in grid.dims or (grid.kind == "points" and name in grid.point_coords):
             raise ValueError(f"grid name {name!r} collides with a result variable")
-    coords = {"time": ("time", t_axis, {"units": "s", "long_name": "time since the start of the crossing"})}
+    blocks = []
+    for point, w in zip(points, where):
+        point = point.drop_vars("car", errors="ignore").assign(_peaks(point, outputs, n_sigma))
+        blocks.append(_on_common_axes(point, w, t_axis, axle)[names])
+    ds = _concat(xr, blocks, gdims, shape)
+    coords = {}
     for d in grid.dims:
-        attrs = {"units": units[d]} if d in units else {}
-        coords[d] = (d, grid.coords[d], attrs)
+        coords[d] = (d, grid.coords[d], {"units": units[d]} if d in units else {})
     if grid.kind == "points":
         for name, c in grid.point_coords.items():
             coords[name] = ("point", c, {"units": units[name]} if name in units else {})
-    if n_axle:
-        coords["axle"] = ("axle", np.arange(1, n_axle + 1, dtype=np.int64), {"long_name": "axle (1 leads)"})
-
-    def per_point(key, dtype, attrs):
-        return (gdims, np.array([r[key] for r in records], dtype=dtype).reshape(shape), attrs)
-
-    coords["vehicle_speed"] = per_point("vehicle_speed", np.float64,
-                                        {"units": "m s-1", "long_name": "vehicle speed"})
-    coords["duration"] = per_point("duration", np.float64,
-                                   {"units": "s", "long_name": "duration of the crossing"})
-    coords["n_steps"] = per_point("n_steps", np.int64, {"long_name": "time steps of the crossing"})
-    coords["time_step"] = per_point("dt", np.float64, {"units": "s", "long_name": "time step"})
-    approach = np.array([r.get("approach", np.nan) for r in records], dtype=np.float64)
-    speed = np.array([r["vehicle_speed"] for r in records])
+    car = _car_coordinate(points, gdims, shape, n_axle)
+    if car is not None:
+        coords["car"] = car
+    approach = np.array([p.attrs.get("approach", np.nan) for p in points], dtype=np.float64)
+    speed = ds["vehicle_speed"].values.reshape(-1)
     position = speed[:, None] * t_axis[None, :] - approach[:, None]
     coords["front_axle_position"] = (gdims + ("time",), position.reshape(shape + (t_axis.size,)),
                                      {"units": "m", "long_name": "position of the front axle "
                                       "(0: the bridge entrance), vehicle_speed * time - approach"})
-    problem_attrs, problem_coords = _problem_attributes(records, gdims, shape)
+    problem_attrs, problem_coords = _problem_attributes(points, gdims, shape)
     coords |= problem_coords
-    spectra = sorted({r["spectrum"] for r in records})
-    dts = sorted({r["dt"] for r in records})
-    if len(spectra) > 1:
-        coords["spectrum_repr"] = per_point("spectrum", str, {"long_name": "irregularity spectrum"})
+    spectra = [str(p.attrs["spectrum"]) for p in points]
+    dts = sorted({float(p["time_step"]) for p in points})
+    if len(set(spectra)) > 1:
+        coords["spectrum_repr"] = (gdims, np.array(spectra, dtype=str).reshape(shape),
+                                   {"long_name": "irregularity spectrum"})
     attrs = {
         "title": f"vbi sweep ({method})",
         "vbi_version": __version__,
@@ -174,7 +232,7 @@ def assemble(xr, grid: SweepGrid, records, method, outputs, options, n_sigma, bu
         "options": to_json(canonical(options)),
         "n_sigma": float(n_sigma),
         "dt": dts[0] if len(dts) == 1 else "varies: see coordinate time_step",
-        "spectrum": spectra[0] if len(spectra) == 1 else "varies: see coordinate spectrum_repr",
+        "spectrum": spectra[0] if len(set(spectra)) == 1 else "varies: see coordinate spectrum_repr",
         "grid": grid.kind,
         "build": build_label(build),
         "time_axis": _TIME_AXIS_TEXT["resample" if any(w is None for w in where) else "instants"],
@@ -184,6 +242,6 @@ def assemble(xr, grid: SweepGrid, records, method, outputs, options, n_sigma, bu
         seed = options.get("seed")
         attrs["seed"] = int(seed) if isinstance(seed, numbers.Integral) else str(seed)
         attrs["n_samples"] = int(options["n_samples"])
-    return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
+    ds = ds.assign_coords(coords)
+    ds.attrs = attrs
+    return ds

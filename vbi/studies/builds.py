@@ -52,7 +52,8 @@ class SpeedBuild:
             raise ValueError(f"unit must be one of {tuple(SPEED_UNITS)}, got {self.unit!r}")
         object.__setattr__(self, "problem_options", dict(self.problem_options))
         object.__setattr__(self, "_spectrum", spectrum_from_name(self.spectrum))
-        object.__setattr__(self, "_train", None if self.train is None else catalogue_train(self.train, self.n_cars))
+        train = None if self.train is None else catalogue_train(self.train, self.n_cars)
+        object.__setattr__(self, "_train", train)
         self(1.0)  # fail now on a bad model or option, not at the first grid point
 
     @property

@@ -13,10 +13,12 @@ import numpy as np
 __all__ = ["SweepGrid", "point_key", "label_of", "canonical", "build_label", "to_json", "describe",
            "STORE_FORMAT", "RESERVED_NAMES"]
 
-#: Version of the per-point store files (a point stored in another format is recomputed).
-STORE_FORMAT = 2
+#: Version of the per-point store files: 3 keeps each point's own Dataset (the
+#: statistics' ``to_dataset()``), 2 (before it) kept records of arrays and attributes.
+STORE_FORMAT = 3
 #: Names a grid axis may not take (they are the Dataset's own dimensions and coordinates).
-RESERVED_NAMES = {"time", "axle", "point", "vehicle_speed", "duration", "n_steps", "time_step", "spectrum_repr"}
+RESERVED_NAMES = {"time", "axle", "car", "point", "vehicle_speed", "duration", "n_steps", "time_step",
+                  "spectrum_repr", "front_axle_position"}
 
 
 def label_of(value) -> str:
@@ -59,7 +61,8 @@ def to_json(value) -> str:
     return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
 
 
-def point_key(point: Mapping, method: str, outputs: Sequence[str], options: Mapping) -> str:
+def point_key(point: Mapping, method: str, outputs: Sequence[str], options: Mapping, *,
+              store_format: int = STORE_FORMAT) -> str:
     """Stable hash naming a grid point in a store: its parameters (numbers, strings, or the
     labels of objects), the method, the outputs and the method's options (defaults filled
     in). Labels must identify their values.
@@ -76,6 +79,9 @@ def point_key(point: Mapping, method: str, outputs: Sequence[str], options: Mapp
         Output names.
     options : mapping
         The method's options, defaults filled in.
+    store_format : int
+        The store format the key is for (default :data:`STORE_FORMAT`; an older one finds
+        the files an older release wrote for the same point).
 
     Returns
     -------
@@ -83,7 +89,7 @@ def point_key(point: Mapping, method: str, outputs: Sequence[str], options: Mapp
         24 hexadecimal digits.
     """
 
-    payload = {"format": STORE_FORMAT, "point": canonical(dict(point)), "method": method,
+    payload = {"format": int(store_format), "point": canonical(dict(point)), "method": method,
                "outputs": list(outputs), "options": canonical(dict(options))}
     return hashlib.sha256(to_json(payload).encode()).hexdigest()[:24]
 

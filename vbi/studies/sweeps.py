@@ -51,8 +51,6 @@ import warnings
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
-import numpy as np
-
 from .._deprecation import legacy_call, renamed_keyword
 from .._parallel import TaskError, check_client, require_studies, run_tasks
 from .._validation import integer_at_least, nonnegative
@@ -63,11 +61,11 @@ from ..stochastic.explicit import etdm
 from ..stochastic.montecarlo import monte_carlo
 from ..stochastic.pseudo_excitation import pem
 from ..track.registry import as_spectrum
-from ..track.spectra import band_max
 from .assembly import TIME_AXES, assemble
 from .builds import SPEED_UNITS, SpeedBuild
-from .grid import SweepGrid, canonical, describe, point_key, to_json
-from .store import ENGINE, atomic_netcdf, load_stored, record_to_dataset
+from .grid import SweepGrid, describe, point_key
+from .points import point_dataset
+from .store import ENGINE, LEGACY_STORE_FORMATS, atomic_netcdf, check_no_legacy_points, load_point, save_point
 
 __all__ = ["sweep", "save_sweep", "load_sweep", "point_key", "output_attributes", "SpeedBuild", "ENGINE",
            "SWEEP_METHODS", "DEFAULT_SWEEP_OUTPUTS", "SPEED_UNITS"]
@@ -136,8 +134,8 @@ def _call_method(method, problem, spectrum, outputs, options):
     return monte_carlo(problem, spectrum, outputs=outputs, progress=False, **options)
 
 
-def _compute_point(build, method, outputs, options, point) -> dict:
-    """Build the point's problem, run the method: the record stored for one point."""
+def _compute_point(build, method, outputs, options, point):
+    """Build the point's problem, run the method: the point's Dataset (:func:`point_dataset`)."""
     made = build(**point)
     spectrum = None
     if isinstance(made, tuple):
@@ -151,27 +149,20 @@ def _compute_point(build, method, outputs, options, point) -> dict:
     with warnings.catch_warnings():  # one summary warning for the whole sweep instead
         warnings.simplefilter("ignore", ResolutionWarning)
         stats = _call_method(method, made, spectrum, list(outputs), options)
-    return {
-        "dt": float(made.dt), "n_steps": int(made.n_steps), "vehicle_speed": float(made.speed),
-        "duration": float(made.duration), "spectrum": repr(spectrum),
-        "resolved_dt": float(made.resolved_dt(band_max(spectrum))),
-        "approach": float(made.approach), "problem": to_json(canonical(made.provenance())),
-        "mean": {k: np.asarray(stats.mean[k], dtype=np.float64) for k in outputs},
-        "std": {k: np.asarray(stats.std[k], dtype=np.float64) for k in outputs},
-    }
+    return point_dataset(stats, made, spectrum, outputs)
 
 
 def _run_points(build, method, outputs, options, batch):
-    """Task: the records of several points ``(index, point, identity)``; an error names the
+    """Task: the Datasets of several points ``(index, point, identity)``; an error names the
     point that raised."""
-    records = []
+    done = []
     for index, point, identity in batch:
         try:
-            records.append((index, _compute_point(build, method, outputs, options, point)))
+            done.append((index, _compute_point(build, method, outputs, options, point)))
         except Exception as exc:  # noqa: BLE001 - re-raised naming the point
             raise TaskError(f"{describe(identity)}: {type(exc).__name__}: {exc}",
                             isinstance(exc, ValueError)) from exc
-    return records
+    return done
 
 
 # ---------------------------------------------------------------- public
@@ -295,17 +286,20 @@ def sweep(build: Callable, grid, *, analysis: str = "etdm", outputs: Sequence[st
         if not out.parent.is_dir():
             raise ValueError(f"out={str(out)!r}: folder {str(out.parent)!r} does not exist")
     keys = [point_key(p, method, outputs, options) for p in g.identities]
-    records: list[dict | None] = [None] * len(g.points)
+    points: list = [None] * len(g.points)
     if store is not None:
         store = Path(store)
         if store.exists() and not store.is_dir():
             raise ValueError(f"store={str(store)!r} exists and is not a directory")
+        if store.is_dir():
+            check_no_legacy_points(store, [[point_key(p, method, outputs, options, store_format=f)
+                                            for p in g.identities] for f in LEGACY_STORE_FORMATS])
         store.mkdir(parents=True, exist_ok=True)
         for i, key in enumerate(keys):
             path = store / f"{key}.nc"
             if path.exists():
-                records[i] = load_stored(xr, path, key, outputs)
-    pending = [i for i, r in enumerate(records) if r is None]
+                points[i] = load_point(xr, path, key, outputs)
+    pending = [i for i, r in enumerate(points) if r is None]
     if pending:
         n_tasks = len(pending)
         if points_per_task is None and not (client is None or isinstance(client, str)):
@@ -321,24 +315,23 @@ def sweep(build: Callable, grid, *, analysis: str = "etdm", outputs: Sequence[st
                                      labels, client=client, retries=retries, progress=show,
                                      desc=f"sweep ({method})", weights=[len(b) for b in batches],
                                      initial=len(g.points) - len(pending), total=len(g.points)):
-                for i, rec in done:
-                    records[i] = rec
+                for i, point in done:
+                    points[i] = point
                     if store is not None:
-                        atomic_netcdf(record_to_dataset(xr, rec, keys[i], g.identities[i]),
-                                      store / f"{keys[i]}.nc")
+                        save_point(point, store / f"{keys[i]}.nc", keys[i], g.identities[i])
         except TaskError as exc:
             exc.reraise()
-    ds = assemble(xr, g, records, method, outputs, options, n_sigma, build, units, time_axis)
-    unresolved = [r for r in records if r["dt"] > r["resolved_dt"] * (1 + 1e-12)]
+    ds = assemble(xr, g, points, method, outputs, options, n_sigma, build, units, time_axis)
+    unresolved = [p for p in points if float(p["time_step"]) > p.attrs["resolved_dt"] * (1 + 1e-12)]
     if unresolved:
-        worst = min(unresolved, key=lambda r: r["resolved_dt"])
+        worst = min(unresolved, key=lambda p: p.attrs["resolved_dt"])
         warnings.warn(
-            f"{len(unresolved)} of {len(records)} sweep points use a dt that does not resolve the "
+            f"{len(unresolved)} of {len(points)} sweep points use a dt that does not resolve the "
             f"irregularity band (v·Ω_max·dt > π/2): deck accelerations, contact forces, wheel "
             f"accelerations and wheel unloading are not meaningful there (the wheel forces near the "
             f"Nyquist frequency land on the deck); body responses and deck deflections are barely "
             f"affected. The fastest needs "
-            f"dt <= {worst['resolved_dt']:.4g} s (at v = {worst['vehicle_speed']:g} m/s).",
+            f"dt <= {worst.attrs['resolved_dt']:.4g} s (at v = {float(worst['vehicle_speed']):g} m/s).",
             ResolutionWarning, stacklevel=2)
     if out is not None:
         save_sweep(ds, out, overwrite=True)
