@@ -129,7 +129,8 @@ def test_explicit_points_and_object_axes_with_labels():
 
 
 def test_pem_sweep_agrees_with_etdm_and_crossings_of_other_dt_share_one_time_axis(serial_sweep):
-    pem = vbi.sweep(fast_problem, GRID, analysis="pem", n_frequencies=256, outputs=OUTPUTS[:2], progress=False)
+    pem = vbi.sweep(fast_problem, GRID, analysis="pem", n_frequencies=256, outputs=OUTPUTS[:2],
+                    progress=False)
     assert '"n_frequencies":256' in pem.attrs["options"] and pem.attrs["method"] == "pem"
     # the same discrete system; PEM's midpoint quadrature of the band, 256 cells: measured
     # agreement 8e-5 for the peak std of the deflection, 1e-7 for the body acceleration
@@ -234,6 +235,16 @@ def test_etdm_sweep_on_a_cluster_and_the_synchronous_scheduler_equals_serial(ser
     xr.testing.assert_identical(batched, serial_sweep)
     synchronous = vbi.sweep(fast_problem, GRID, outputs=OUTPUTS, client="synchronous", progress=False)
     xr.testing.assert_identical(synchronous, serial_sweep)
+
+
+def test_a_store_written_on_a_cluster_resumes_serially_to_the_same_dataset(serial_sweep, cluster_client,
+                                                                          tmp_path):
+    store = tmp_path / "points"
+    vbi.sweep(fast_problem, {"speed": [20.0], "model": GRID["model"]}, outputs=OUTPUTS, client=cluster_client,
+              store=store, points_per_task=1, progress=False)  # two points on two workers
+    assert len(list(store.glob("*.nc"))) == 2
+    resumed = vbi.sweep(fast_problem, GRID, outputs=OUTPUTS, store=store, progress=False)
+    xr.testing.assert_identical(resumed, serial_sweep)
 
 
 def test_monte_carlo_is_the_same_for_any_workers_and_batch_order(cluster_client):

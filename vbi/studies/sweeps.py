@@ -36,7 +36,18 @@ and :func:`load_sweep` write and read it losslessly (or ``ds.to_netcdf(path,
 engine="h5netcdf")``). The store (``store=``) is a directory of one netCDF file per grid
 point, named by a stable hash of the point's parameters, the method, outputs and options
 (:func:`point_key`); each file is written atomically (a temporary file renamed), so a
-point is either complete or absent.
+point is either complete or absent. Each file is the point's own Dataset (store format 3,
+:mod:`vbi.studies.store`): its statistics' ``to_dataset()`` means and standard deviations
+with their units, long names, coordinates and provenance (:mod:`vbi.studies.points`). A
+store holding this sweep's points in the older format 2 is refused (ValueError naming the
+files) before anything runs.
+
+**Assembly.** The Dataset is the ``xr.concat`` of the points' Datasets along the grid's
+dimensions (:mod:`vbi.studies.assembly`), each first put on the common ``time`` (and
+``axle``) axis: the values at a point's instants are its own bit for bit, its scalar
+coordinates become the per-point coordinates, the variables keep the attributes the
+points agree on (``units``, ``long_name``, ``output``, the ``deck_position`` of deck
+outputs) and, for trains, ``car`` labels the axles (per point where the points differ).
 
 Dask, xarray and h5netcdf are the optional extra ``vbi[studies]``.
 """
@@ -200,9 +211,10 @@ def sweep(build: Callable, grid, *, analysis: str = "etdm", outputs: Sequence[st
         ``points_per_task`` to a task). "synchronous": through Dask's synchronous
         scheduler here. The Dataset is the same bit for bit.
     store : path, optional
-        A directory of per-point netCDF files (created if missing), each written when its
-        point finishes; a rerun with the same arguments computes only the points missing
-        from it (:func:`point_key`).
+        A directory of per-point netCDF files (created if missing; store format 3: each
+        point's Dataset), each written when its point finishes; a rerun with the same
+        arguments computes only the points missing from it (:func:`point_key`). A file
+        that is unreadable or not its point's is recomputed, with a warning.
     out : path, optional
         Write the Dataset to this netCDF file when every point is done (:func:`save_sweep`).
     overwrite : bool
@@ -243,7 +255,8 @@ def sweep(build: Callable, grid, *, analysis: str = "etdm", outputs: Sequence[st
     ValueError
         Bad arguments (an empty grid, an unknown option — named with the nearest valid
         one, e.g. ``n_sample`` for ``n_samples`` —, a client that is not a Client,
-        an existing ``out`` without ``overwrite``) before anything runs; a point that
+        an existing ``out`` without ``overwrite``, a ``store`` holding points of this
+        sweep in the older store format 2) before anything runs; a point that
         ``build`` or the method rejects (the message names the grid point; nothing is
         written to ``out``, finished points stay in the store).
     TypeError
