@@ -160,3 +160,30 @@ def test_trains_label_their_axles_with_cars():
     # the one-car point has NaN on the axles it does not have
     assert np.isnan(two.contact_force_std.sel(n_cars=1).values[..., 4:]).all()
     np.testing.assert_array_equal(two.contact_force_std.sel(n_cars=[2]).values, one.contact_force_std.values)
+
+
+def test_a_sweep_point_plots_as_its_statistics_do(stored):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ds, _ = stored
+    p = fast_problem(35.0, "conventional")  # the shorter crossing: NaN-padded on the common axis
+    with threadpoolctl.threadpool_limits(1):
+        ref = vbi.etdm(p, outputs=OUTPUTS, progress=False)
+    for name, axle in (("bridge_midspan", None), ("contact_force", 2)):
+        mine = vbi.studies.plot_sweep_point(ds, name, speed=35.0, model="conventional", axle=axle)
+        theirs = ref.plot(name, axle=axle)
+        for a, b in zip(mine.get_lines(), theirs.get_lines()):
+            np.testing.assert_array_equal(a.get_xydata(), b.get_xydata())  # the same curve
+        (band_a,), (band_b,) = mine.collections, theirs.collections
+        np.testing.assert_array_equal(band_a.get_paths()[0].vertices, band_b.get_paths()[0].vertices)
+        assert mine.get_ylabel() == theirs.get_ylabel() and mine.get_xlim() == theirs.get_xlim()
+        plt.close("all")
+    with pytest.raises(KeyError, match=r"no output 'bridge_midspan_acc' in the sweep; outputs: \['body"):
+        vbi.studies.plot_sweep_point(ds, "bridge_midspan_acc", speed=35.0, model="conventional")
+    with pytest.raises(ValueError, match=r"select one point: give a value for \['model'\]"):
+        vbi.studies.plot_sweep_point(ds, "bridge_midspan", speed=35.0)
+    with pytest.raises(ValueError, match=r"\['velocity'\] are not grid dimensions"):
+        vbi.studies.plot_sweep_point(ds, "bridge_midspan", velocity=35.0, model="conventional")

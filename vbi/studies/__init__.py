@@ -19,11 +19,12 @@ from .nonlinear import (
 from .paper import compare_models, mc_convergence, speed_sweep, table1_rows
 from .resonance import EN1990_DECK_ACCELERATION_LIMITS, first_frequency, resonance_speeds
 from .spectra import SPECTRUM_OUTPUTS, spectrum_comparison
+from .sweep_plot import plot_sweep_point
 from .sweeps import load_sweep, point_key, save_sweep, sweep
 
 __all__ = ["compare_models", "speed_sweep", "mc_convergence", "table1_rows",
            "time_step_study", "unloading_study", "resolving_dt", "spectrum_comparison", "SPECTRUM_OUTPUTS",
-           "sweep", "save_sweep", "load_sweep", "point_key", "local_cluster",
+           "sweep", "save_sweep", "load_sweep", "point_key", "plot_sweep_point", "local_cluster",
            "resonance_speeds", "first_frequency", "EN1990_DECK_ACCELERATION_LIMITS",
            "explorer_update", "draw_explorer", "ExplorerView",
            "nonlinear_pair", "compare_methods", "std_errors", "format_std_errors", "contact_loss_study",
