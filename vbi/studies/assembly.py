@@ -52,10 +52,13 @@ def _peaks(point, outputs, n_sigma):
     """The peaks over time of one point's statistics, at its own instants."""
     peaks = {}
     for name in outputs:
-        mu, sd = point[f"{name}_mean"].values, point[f"{name}_std"].values
-        edims = point[f"{name}_std"].dims[1:]
+        mean, std = point.variables[f"{name}_mean"], point.variables[f"{name}_std"]
+        if std.dims[0] != "time":
+            std, mean = std.transpose("time", ...), mean.transpose("time", ...)
+        mu, sd = mean.values, std.values
+        edims = std.dims[1:]
         what = output_attributes(name)["long_name"]
-        u = point[f"{name}_std"].attrs["units"]
+        u = std.attrs["units"]
         peaks[f"{name}_peak_std"] = (edims, sd.max(axis=0), {
             "units": u, "long_name": f"peak over time of the standard deviation of {what}"})
         peaks[f"{name}_peak_mean"] = (edims, np.abs(mu).max(axis=0), {
@@ -65,29 +68,46 @@ def _peaks(point, outputs, n_sigma):
     return peaks
 
 
-def _on_common_axes(point, where, t_axis, axle):
+def _on_common_axes(xr, point, variables, where, t_axis, axle):
     """One point's Dataset on the sweep's ``time`` (and ``axle``) axis: at its instants
     (relabelled by the axis's values, within 1 ns) or linearly interpolated between them;
-    NaN where it has no value. The values at its instants are its own, bit for bit."""
-    time_attrs = dict(point["time"].attrs)
-    if where is not None:
-        point = point.assign_coords(time=("time", t_axis[where], time_attrs))
+    NaN where it has no value. ``variables``: name → (dims, values, attrs) of the point.
+    The values at its instants are its own, bit for bit; its variables' attributes and
+    its scalar coordinates are kept."""
+    rec_t = point["time"].values
+    if where is None:
+        where = np.flatnonzero(t_axis <= rec_t[-1] * (1 + 1e-12))
+        interpolate = True
     else:
-        rec_t = point["time"].values
-        new_t = t_axis[t_axis <= rec_t[-1] * (1 + 1e-12)]
-        moved = {}
-        for name, var in point.data_vars.items():
-            if "time" not in var.dims:
-                continue
-            var = var.transpose("time", ...)
-            flat = var.values.reshape(rec_t.size, -1)
-            out = np.stack([np.interp(new_t, rec_t, flat[:, j]) for j in range(flat.shape[1])], axis=1)
-            moved[name] = (var.dims, out.reshape((new_t.size, *var.shape[1:])), var.attrs)
-        point = point.drop_dims("time").assign_coords(time=("time", new_t, time_attrs)).assign(moved)
-    indexers = {"time": t_axis}
-    if axle is not None and "axle" in point.dims:
-        indexers["axle"] = axle
-    return point.reindex(indexers)
+        interpolate = False
+    data = {}
+    for name, (var_dims, values, attrs) in variables.items():
+        dims = ("time",) * ("time" in var_dims) + ("axle",) * ("axle" in var_dims)
+        values = np.transpose(values, [var_dims.index(d) for d in dims])
+        if "axle" in dims:  # a point with fewer axles: NaN on the others
+            padded = np.full(values.shape[:-1] + (axle.size,), np.nan)
+            padded[..., :values.shape[-1]] = values
+            values = padded
+        if "time" in dims:
+            placed = np.full((t_axis.size,) + values.shape[1:], np.nan)
+            if interpolate:
+                flat = values.reshape(rec_t.size, -1)
+                new_t = t_axis[where]
+                placed[where] = np.stack([np.interp(new_t, rec_t, flat[:, j]) for j in range(flat.shape[1])],
+                                         axis=1).reshape((where.size,) + values.shape[1:])
+            else:
+                placed[where] = values
+            values = placed
+        data[name] = (dims, values, dict(attrs))
+    coords = {"time": ("time", t_axis, dict(point["time"].attrs))}
+    if axle is not None:
+        attrs = dict(point["axle"].attrs) if "axle" in point.coords else {"long_name": "axle (1 leads)"}
+        coords["axle"] = ("axle", axle, attrs)
+    for name in point.coords:
+        c = point.variables[name]
+        if c.ndim == 0:
+            coords[name] = ((), c.values, dict(c.attrs))
+    return xr.Dataset(data, coords=coords)
 
 
 def _concat(xr, blocks, dims, shape):
@@ -199,8 +219,9 @@ def assemble(xr, grid: SweepGrid, points, method, outputs, options, n_sigma, bui
             raise ValueError(f"grid name {name!r} collides with a result variable")
     blocks = []
     for point, w in zip(points, where):
-        point = point.drop_vars("car", errors="ignore").assign(_peaks(point, outputs, n_sigma))
-        blocks.append(_on_common_axes(point, w, t_axis, axle)[names])
+        variables = {n: (v.dims, v.values, v.attrs) for n, v in point.variables.items() if n in names}
+        variables |= _peaks(point, outputs, n_sigma)
+        blocks.append(_on_common_axes(xr, point, {n: variables[n] for n in names}, w, t_axis, axle))
     ds = _concat(xr, blocks, gdims, shape)
     coords = {}
     for d in grid.dims:
