@@ -57,11 +57,11 @@ def point_dataset(stats, problem, spectrum, outputs: Sequence[str]):
         Without xarray (the optional extra ``vbi[studies]``).
     """
     names = [f"{o}_{k}" for o in outputs for k in ("mean", "std")]
-    ds = stats.to_dataset()[names]
+    coords = {}
     for name, (attribute, attrs) in POINT_COORDINATES.items():
         value = getattr(problem, attribute)
-        value = int(value) if name == "n_steps" else float(value)
-        ds = ds.assign_coords({name: ((), value, dict(attrs))})
+        coords[name] = ((), int(value) if name == "n_steps" else float(value), dict(attrs))
+    ds = stats.to_dataset()[names].assign_coords(coords)
     ds.attrs = {**ds.attrs, "spectrum": repr(spectrum),
                 "resolved_dt": float(problem.resolved_dt(band_max(spectrum))),
                 "provenance": to_json(canonical(problem.provenance()))}
