@@ -6,7 +6,7 @@ from vbi import studies
 
 
 def test_drive_by_noise_and_signal():
-    s = studies.drive_by_study(n_samples=60, dt=0.01, seed=1)
+    s = studies.drive_by_study(n_samples=60, dt=0.01, rng=1)
     name = studies.DRIVE_BY_OUTPUT
     for label in ("intact", "damaged"):
         sd, mc = s.stats[label].std[name], s.monte_carlo[label].std[name]

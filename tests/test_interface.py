@@ -133,6 +133,25 @@ def test_old_spelling_of_reduced_monte_carlo(problem):
     np.testing.assert_array_equal(old.std["Zc"], ref.std["Zc"])
 
 
+def test_old_spelling_of_the_studies_seed():
+    """The study helpers take rng= like the analyses; seed= warns and gives the same draw."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from vbi import studies
+    from vbi.workbook import plotting
+
+    for func in (studies.mc_convergence, studies.compare_methods, studies.contact_loss_study,
+                 studies.drive_by_study, plotting.plot_profiles):
+        params = inspect.signature(func).parameters
+        assert "rng" in params and "seed" not in params
+    spectra = {"German low": vbi.German("low")}
+    ref = plotting.plot_profiles(spectra, length=20.0, rng=4)
+    old = _deprecated(lambda: plotting.plot_profiles(spectra, length=20.0, seed=4), "seed=")
+    np.testing.assert_array_equal(np.atleast_1d(old)[0].lines[0].get_ydata(),
+                                  np.atleast_1d(ref)[0].lines[0].get_ydata())
+
+
 def test_both_spellings_at_once_is_an_error(problem):
     with pytest.raises(TypeError, match="give rng= only"):
         vbi.Irregularity().sample(1, rng=1, seed=1)

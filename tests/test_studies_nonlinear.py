@@ -30,7 +30,7 @@ def alpha_one():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", vbi.ResolutionWarning)
         lin, nl = studies.nonlinear_pair("simplified", vbi.BoucWen(alpha=1.0), dt=0.05)
-        return studies.compare_methods(lin, nl, vbi.Irregularity(omega_max=3.0), n_samples=12, seed=3,
+        return studies.compare_methods(lin, nl, vbi.Irregularity(omega_max=3.0), n_samples=12, rng=3,
                                        outputs=OUTS)
 
 
@@ -81,7 +81,7 @@ def test_contact_loss_count_is_the_linear_first_passage():
     counted (an exact identity); the interval is Clopper–Pearson's."""
     rough = vbi.Irregularity(gamma=4e-4, omega_max=3.0)
     n = 40
-    st = studies.contact_loss_study([40.0, 70.0], "simplified", rough, n_samples=n, seed=1, approach=10.0,
+    st = studies.contact_loss_study([40.0, 70.0], "simplified", rough, n_samples=n, rng=1, approach=10.0,
                                     taper=10.0, batch_size=25)
     assert np.array_equal(st.lost, st.linear_lost)
     assert st.lost[0] < st.lost[1] and 0 < st.lost[1] < n

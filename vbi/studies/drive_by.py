@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._deprecation import legacy_call
 from .._validation import choice, integer_at_least, positive
 from ..bridges import Beam, StiffnessLoss
 from ..solvers.problem import Problem
@@ -78,12 +79,13 @@ class DriveByStudy:
     damage_to_noise: float
 
 
+@legacy_call(renamed={"seed": "rng"}, name="drive_by_study")
 def drive_by_study(vehicle: str = "two_axle_truck", speed: float = 2.0, roughness: str = "A",
                    span: float = 20.0,
                    EI: float = 3.0e9, mass_per_length: float = 5.0e3, damping: float = 0.02,
                    severity: float = 0.3, damage_position: float = 10.0, damage_length: float = 2.0,
                    n_elements: int = 20, dt: float = 0.005, approach: float = 10.0, taper: float = 5.0,
-                   n_samples: int = 100, seed: int = 0) -> DriveByStudy:
+                   n_samples: int = 100, rng=0) -> DriveByStudy:
     """A two-axle road vehicle over an intact and a damaged span, on ISO 8608 roughness.
 
     Parameters
@@ -106,7 +108,7 @@ def drive_by_study(vehicle: str = "two_axle_truck", speed: float = 2.0, roughnes
         m of road before the bridge, and over which the roughness ramps in (a clean start).
     n_samples : int
         Monte Carlo samples per bridge (the check of ETDM, and the noise spectrum).
-    seed : int
+    rng : int, numpy.random.SeedSequence or numpy.random.Generator
         Monte Carlo seed.
 
     Returns
@@ -125,7 +127,7 @@ def drive_by_study(vehicle: str = "two_axle_truck", speed: float = 2.0, roughnes
                 for k, b in bridges.items()}
     outs = [DRIVE_BY_OUTPUT]
     stats = {k: etdm(p, spectrum, outputs=outs) for k, p in problems.items()}
-    mc = {k: monte_carlo(p, spectrum, n_samples=n_samples, rng=seed, solver="direct", outputs=outs,
+    mc = {k: monte_carlo(p, spectrum, n_samples=n_samples, rng=rng, solver="direct", outputs=outs,
                          keep_samples=True, progress=False) for k, p in problems.items()}
     p = problems["intact"]
     position = p.axle_positions[:, 0]

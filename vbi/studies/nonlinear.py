@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._deprecation import legacy_call
 from .._validation import integer_at_least, positive
 from ..elements.bouc_wen import BoucWen
 from ..solvers.coupled import simulate
@@ -80,8 +81,9 @@ def nonlinear_pair(model: str = "conventional", secondary: BoucWen | None = None
     return linear, paper_problem(model, secondary=secondary, **problem_kwargs)
 
 
+@legacy_call(renamed={"seed": "rng"}, name="compare_methods")
 def compare_methods(linear: Problem, nonlinear: Problem, spectrum=None, n_samples: int = 200,
-                    seed: int = 0, outputs: Sequence[str] = COMPARISON_OUTPUTS,
+                    rng=0, outputs: Sequence[str] = COMPARISON_OUTPUTS,
                     batch_size: int = 500) -> dict[str, Statistics]:
     """Statistics of ``outputs`` by every method, linear vehicle against hysteretic one.
 
@@ -94,7 +96,7 @@ def compare_methods(linear: Problem, nonlinear: Problem, spectrum=None, n_sample
         The irregularity (default Eq. 56).
     n_samples : int >= 2
         Monte Carlo sample size N of each Monte Carlo run.
-    seed : int
+    rng : int, numpy.random.SeedSequence or numpy.random.Generator
         The same seed for every Monte Carlo run: the three use the same N samples.
     outputs : sequence of str
     batch_size : int >= 1
@@ -127,7 +129,7 @@ def compare_methods(linear: Problem, nonlinear: Problem, spectrum=None, n_sample
     batch_size = integer_at_least("batch_size", batch_size, 1)
     spectrum = as_spectrum(spectrum)
     outputs = list(outputs)
-    mc = dict(n_samples=n_samples, rng=seed, outputs=outputs, batch_size=batch_size)
+    mc = dict(n_samples=n_samples, rng=rng, outputs=outputs, batch_size=batch_size)
     return {
         "linear ETDM": etdm(linear, spectrum, outputs=outputs),
         "linear MCS": monte_carlo(linear, spectrum, solver="direct", progress=False, **mc),
@@ -284,8 +286,9 @@ class ContactLossStudy:
         return out
 
 
+@legacy_call(renamed={"seed": "rng"}, name="contact_loss_study")
 def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spectrum=None,
-                       n_samples: int = 200, seed: int = 0, approach: float = 60.0, taper: float = 20.0,
+                       n_samples: int = 200, rng=0, approach: float = 60.0, taper: float = 20.0,
                        margin: float = 0.9, batch_size: int = 250, check_linear: bool = True,
                        tol: float = 1e-10) -> ContactLossStudy:
     """Probability that some wheel leaves the rail during a crossing, at each speed.
@@ -314,7 +317,8 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
     spectrum : vbi spectrum or spectrum name, optional
         Default Eq. 56 (Ω_max = 10 rad/m).
     n_samples : int >= 2
-    seed : int
+    rng : int or numpy.random.SeedSequence
+        Seed of the samples, the same at every speed.
     approach, taper : float >= 0
         m.
     margin : float in (0, 1]
@@ -363,7 +367,7 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
         t0 = time.perf_counter()
         loss = p.replace(contact="loss")
         G = p.vehicle.axle_loads
-        samples = draw_samples(p, spectrum, n_samples, seed)
+        samples = draw_samples(p, spectrum, n_samples, rng)
         x0 = p.axle_positions[0]
         for start in range(0, n_samples, batch_size):
             r = samples[start:start + batch_size].on_tracks(x0, p.speed * p.dt, p.n_steps + 1)

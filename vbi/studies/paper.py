@@ -12,6 +12,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from .._deprecation import legacy_call
 from .._progress import tqdm
 from .._validation import integer_at_least
 from ..parameters import PAPER, VEHICLE_PARAMETER_NAMES
@@ -32,7 +33,7 @@ def compare_models(profile, models: Sequence[str] = ("conventional", "simplified
     Parameters
     ----------
     profile : callable or IrregularitySamples
-        The irregularity r(x), m (e.g. ``vbi.Irregularity().sample(1, seed=7)[0]``).
+        The irregularity r(x), m (e.g. ``vbi.Irregularity().sample(1, rng=7)[0]``).
     models : sequence of {"conventional", "simplified"}
         The vehicle models.
     solver : str
@@ -85,8 +86,9 @@ def speed_sweep(speeds: Iterable[float], models: Sequence[str] = ("conventional"
     return out
 
 
+@legacy_call(renamed={"seed": "rng"}, name="mc_convergence")
 def mc_convergence(problem: Problem, reference: Statistics, n_values: Sequence[int],
-                   n_total: int = 4000, seed: int = 0, solver: str = "direct",
+                   n_total: int = 4000, rng=0, solver: str = "direct",
                    outputs: Sequence[str] = ("bridge_midspan", "body_bounce", "body_bounce_acc"),
                    irregularity: Irregularity | None = None) -> dict[str, np.ndarray]:
     """RMS relative error of the Monte Carlo standard deviation against sample size N.
@@ -106,7 +108,7 @@ def mc_convergence(problem: Problem, reference: Statistics, n_values: Sequence[i
         Sample sizes N.
     n_total : int
         Samples run in all.
-    seed : int
+    rng : int, numpy.random.SeedSequence or numpy.random.Generator
         Seed of the samples.
     solver : str
         The engine of :func:`vbi.monte_carlo`.
@@ -129,7 +131,7 @@ def mc_convergence(problem: Problem, reference: Statistics, n_values: Sequence[i
     for n in n_values:
         if integer_at_least("n_values entries", n, 2) > n_total:
             raise ValueError(f"n_values entries must be <= n_total = {n_total}, got {n}")
-    mc = monte_carlo(problem, irregularity, n_samples=n_total, rng=seed, solver=solver,
+    mc = monte_carlo(problem, irregularity, n_samples=n_total, rng=rng, solver=solver,
                      outputs=outputs, keep_samples=True, progress=False)
     errors = {}
     for name in outputs:

@@ -7,4 +7,5 @@ from . import check_plots, drawing, plotting
 from .plotting import FigureFolder
 from .runner import main, notebook_parameters, run_workbook
 
-__all__ = ["FigureFolder", "check_plots", "drawing", "plotting", "run_workbook", "notebook_parameters", "main"]
+__all__ = ["FigureFolder", "check_plots", "drawing", "plotting", "run_workbook", "notebook_parameters",
+           "main"]

@@ -16,6 +16,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .._deprecation import legacy_call
 from ..solvers.outputs import OUTPUT_LABELS, output_label
 from ..solvers.plot import MODEL_STYLE, PAPER_RC
 
@@ -387,15 +388,36 @@ def plot_spectra(spectra: Mapping[str, object], ax=None, n_points: int = 400):
     return ax
 
 
-def plot_profiles(spectra: Mapping[str, object], length: float = 200.0, seed: int = 0, axes=None,
+@legacy_call(renamed={"seed": "rng"}, name="plot_profiles")
+def plot_profiles(spectra: Mapping[str, object], length: float = 200.0, rng=0, axes=None,
                   n_points: int = 2001):
-    """One seeded sample profile r(x) (mm) of each spectrum over ``length`` metres."""
+    """One seeded sample profile r(x) (mm) of each spectrum over ``length`` metres.
+
+    Parameters
+    ----------
+    spectra : mapping label → vbi spectrum
+        The spectra, one panel each.
+    length : float
+        m of track drawn.
+    rng : int, numpy.random.SeedSequence or numpy.random.Generator
+        Seed of the samples (before this release ``seed=``, still accepted with a
+        DeprecationWarning).
+    axes : sequence of matplotlib Axes, optional
+        One per spectrum; new ones by default.
+    n_points : int
+        Points of each drawn profile.
+
+    Returns
+    -------
+    matplotlib Axes or ndarray of Axes
+        The panels.
+    """
     if axes is None:
         _, axes = plt.subplots(len(spectra), 1, figsize=(7.0, 1.25 * len(spectra) + 0.6), sharex=True,
                                layout="constrained")
     x = np.linspace(0.0, length, n_points)
     for ax, (label, spectrum) in zip(np.atleast_1d(axes), spectra.items()):
-        r = spectrum.sample(1, seed, length=length)[0](x)
+        r = spectrum.sample(1, rng, length=length)[0](x)
         ax.plot(x, 1e3 * r, lw=0.8)
         ax.set_ylabel("mm")
         ax.set_title(f"{label}: σ = {1e3 * spectrum.std:.2f} mm", fontsize=9, loc="left")
