@@ -17,7 +17,8 @@ PACKAGE = Path(vbi.__file__).parent
 #: Layers from the bottom up: a module may import from its own layer and the ones below.
 LAYERS = {
     "foundations": ["vbi._version", "vbi._lazy", "vbi._frozen", "vbi._validation", "vbi._deprecation",
-                    "vbi._display", "vbi._progress", "vbi._cores", "vbi._parallel", "vbi.parameters",
+                    "vbi._display", "vbi._progress", "vbi._cores", "vbi._parallel", "vbi._memo",
+                    "vbi.parameters",
                     "vbi.units"],
     "element laws, irregularity, bridges": ["vbi.elements", "vbi.track", "vbi.bridges"],
     "vehicles": ["vbi.vehicles"],

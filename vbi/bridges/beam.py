@@ -29,6 +29,7 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg as sla
 
+from .._memo import ArrayMemo
 from .._validation import integer_at_least, positive
 from .damping import ModalDamping, Rayleigh, damping_spec
 from .finite_element import FiniteElementBeam, section_values
@@ -36,6 +37,10 @@ from .hermite import hermite_element_matrices, hermite_shape_functions
 from .supports import Support, check_supports
 
 __all__ = ["Beam", "Rayleigh"]
+
+#: ``scipy.linalg.eigh(K, M)`` kept for the last beams seen: a beam built again with the same
+#: matrices (a new Problem of the same bridge) reuses its eigenvectors, bit for bit
+_generalized_eigh = ArrayMemo(sla.eigh, maxsize=16)
 
 _ON_GRID = 1e-9  # a support this many element lengths from a node of the uniform mesh is on it
 
@@ -203,7 +208,7 @@ class Beam(FiniteElementBeam):
 
     # ------------------------------------------------------------------ modes
     def _undamped_modes(self):
-        lam, phi = sla.eigh(self.K, self.M)
+        lam, phi = _generalized_eigh(self.K, self.M)  # shared by equal beams (vbi._memo)
         return np.sqrt(np.clip(lam, 0.0, None)), phi
 
     def closed_form_frequencies(self, n: int) -> np.ndarray:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg.lapack import dpstrf
 
+from .._memo import ArrayMemo
 from ..solvers.problem import Problem
 from .compressed import CompressedColumns
 
@@ -101,28 +102,49 @@ def irregularity_covariance_factor(problem: Problem, irregularity,
     of the factor by ``w(v t_j)``.
     """
     n, na = problem.n_steps, problem.vehicle.n_axles
+    tol = rtol * float(irregularity.variance)
     if problem.uniform_motion:
         h = problem.speed * problem.dt
         d = problem.vehicle.axle_offsets
         lags = np.arange(-(n - 1), n)
         tau = h * lags[:, None, None] - d[None, :, None] + d[None, None, :]  # (2n−1, a, b)
-        R = irregularity.correlation(tau)
-        j = np.arange(n)
-        lag = (j[:, None] - j[None, :] + n - 1)[:, None, :, None]
-        C = R[lag, np.arange(na)[None, :, None, None], np.arange(na)[None, None, None, :]]
-        C = C.reshape(n * na, n * na)  # (j, a, p, b) order: no transposed copy
+        # the factor is a pure function of these 2n − 1 lags of R_W: kept for equal inputs
+        U = _block_toeplitz_factor(irregularity.correlation(tau), tol)
     else:  # several vehicles or a changing speed: R_W at every pair of contact positions
         x = problem.axle_positions[1:].reshape(-1)  # (j, a) order
-        C = irregularity.correlation(x[:, None] - x[None, :])
-    c, piv, rank, info = dpstrf(C, lower=1, tol=rtol * float(irregularity.variance), overwrite_a=1)
+        U = _pivoted_cholesky(irregularity.correlation(x[:, None] - x[None, :]), tol)
+    if problem.taper > 0:
+        return U * problem.axle_window[1:].reshape(-1)[:, None]
+    return U.copy()  # the kept factor is shared (read-only): the caller gets its own
+
+
+def _pivoted_cholesky(C: np.ndarray, tol: float) -> np.ndarray:
+    """U (N × rank) with ``C ≈ U Uᵀ``, pivots below ``tol`` dropped (LAPACK dpstrf; C is
+    overwritten)."""
+    N = C.shape[0]
+    c, piv, rank, info = dpstrf(C, lower=1, tol=tol, overwrite_a=1)
     if info < 0:  # pragma: no cover
         raise RuntimeError(f"dpstrf failed (info={info})")
     # dpstrf: Pᵀ C P = L Lᵀ with L = tril(c)[:, :rank], P the permutation piv (1-based)
-    U = np.empty((n * na, rank))
+    U = np.empty((N, rank))
     U[piv - 1] = np.tril(c[:, :rank])
-    if problem.taper > 0:
-        U *= problem.axle_window[1:].reshape(-1)[:, None]
     return U
+
+
+def _toeplitz_factor(R: np.ndarray, tol: float) -> np.ndarray:
+    """The pivoted Cholesky factor of the block-Toeplitz cov(r) whose (a, b) block at steps
+    (j, p) is ``R[j − p + n − 1, a, b]`` (R: (2n − 1, na, na))."""
+    n, na = (R.shape[0] + 1) // 2, R.shape[1]
+    j = np.arange(n)
+    lag = (j[:, None] - j[None, :] + n - 1)[:, None, :, None]
+    C = R[lag, np.arange(na)[None, :, None, None], np.arange(na)[None, None, None, :]]
+    return _pivoted_cholesky(C.reshape(n * na, n * na), tol)  # (j, a, p, b) order: no transposed copy
+
+
+#: the factors of the last few block-Toeplitz covariances, keyed on (R_W at the lags, tol):
+#: problems that share the spectrum, speed, Δt, steps and axle offsets (a study over the
+#: vehicle's or the bridge's parameters, or the same analysis run again) share the factor
+_block_toeplitz_factor = ArrayMemo(_toeplitz_factor, maxsize=4)
 
 
 def covariance_columns(problem: Problem, irregularity, factor_rtol: float,

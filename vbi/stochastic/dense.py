@@ -43,7 +43,7 @@ from .covariance import QuadratureColumns, irregularity_covariance_factor, path_
 from .memory import check_memory
 from .statistics import Statistics
 
-__all__ = ["ExplicitMap", "explicit_map", "dense_etdm", "impulse_responses", "block_toeplitz"]
+__all__ = ["ExplicitMap", "explicit_map", "dense_etdm", "impulse_responses", "block_toeplitz", "lag_diagonal"]
 
 
 def impulse_responses(integrator, n_inputs_to_dofs: np.ndarray, n_steps: int):
@@ -63,14 +63,43 @@ def impulse_responses(integrator, n_inputs_to_dofs: np.ndarray, n_steps: int):
 def block_toeplitz(blocks: np.ndarray) -> np.ndarray:
     """Causal block-Toeplitz matrix: block (j, p) is ``blocks[j − p]`` for j ≥ p, else 0.
 
-    blocks : (n, a, b) → (n·a, n·b), gathered straight into row-major (j, a, p, b) order.
+    Parameters
+    ----------
+    blocks : (n, a, b) ndarray
+        Block k is the one at lag j − p = k.
+
+    Returns
+    -------
+    (n·a, n·b) ndarray
+        In row-major (j, a, p, b) order.
     """
     n, na, nb = blocks.shape
-    padded = np.concatenate([blocks, np.zeros((1, na, nb))])  # index n: the zero block
-    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
-    lag = np.where(lag >= 0, lag, n)[:, None, :, None]
-    out = padded[lag, np.arange(na)[None, :, None, None], np.arange(nb)[None, None, None, :]]
+    out = np.zeros((n, na, n, nb))
+    for k in range(n):
+        lag_diagonal(out, k)[...] = blocks[k]
     return out.reshape(n * na, n * nb)
+
+
+def lag_diagonal(D4: np.ndarray, k: int) -> np.ndarray:
+    """The blocks (k + i, :, i, :), i = 0 … n − k − 1, of a (n, a, n, b) array, as a view.
+
+    A strided view (no copy, writeable when ``D4`` is): ``view[i] is D4[k + i, :, i, :]``,
+    so adding to it adds to the k-th block sub-diagonal in place.
+
+    Parameters
+    ----------
+    D4 : (n, a, n, b) ndarray
+        A block matrix split into its (step, row, step, column) indices.
+    k : int
+        The lag j − p, 0 <= k < n.
+
+    Returns
+    -------
+    (n − k, a, b) ndarray view
+    """
+    n, na, _, nb = D4.shape
+    s0, s1, s2, s3 = D4.strides
+    return np.lib.stride_tricks.as_strided(D4[k:], shape=(n - k, na, nb), strides=(s0 + s2, s1, s3))
 
 
 class ExplicitMap:
@@ -125,7 +154,7 @@ class ExplicitMap:
         self.A_bw_G = np.zeros((n, na))  # contact-point response to the axle loads, A_b,w G
         for k in range(n):
             blocks = (phi[k:] * g0[k]) @ phi[: n - k].transpose(0, 2, 1)  # (n−k, a, b)
-            D4[np.arange(k, n), :, np.arange(n - k), :] += blocks
+            lag_diagonal(D4, k)[...] += blocks
             self.A_bw_G[k:] += blocks @ G
         if problem.has_contact_damping:
             self._add_contact_damping(D4, G)
@@ -161,7 +190,7 @@ class ExplicitMap:
         for k in range(n):
             rows = phi[k:] * g1[k] + xdot[k:, :, None] * psi[k:] * g0[k]  # (n−k, a, m)
             blocks = ck[None, :, None] * (rows @ phi[: n - k].transpose(0, 2, 1))
-            D4[np.arange(k, n), :, np.arange(n - k), :] += blocks
+            lag_diagonal(D4, k)[...] += blocks
             self.A_bw_G[k:] += blocks @ G
 
     def excitation(self, r) -> np.ndarray:

@@ -57,6 +57,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._deprecation import legacy_call
 from .._display import html_table
+from .._memo import ArrayMemo
 from .._validation import integer_at_least, positive, readonly
 from .correlation import (
     CORRELATION_RTOL,
@@ -75,6 +76,11 @@ from .samples import IrregularitySamples
 
 __all__ = ["Spectrum", "band_max", "band_from_wavelengths", "INTERPOLATION_BOUND", "CORRELATION_RTOL",
            "DEFAULT_N_FREQUENCIES", "COMPONENTS"]
+
+#: the correlation tables (:func:`cos_sum_uniform`) of the last spectra seen, keyed on their
+#: quadrature: a spectrum built again (every call of a random method with the default or a
+#: named spectrum builds one) reuses its table, bit for bit
+_uniform_table = ArrayMemo(cos_sum_uniform, maxsize=16)
 
 #: Default number of frequencies of a sample when no path length is given.
 DEFAULT_N_FREQUENCIES = 4096
@@ -284,7 +290,7 @@ class Spectrum(abc.ABC):
         tau_max = max(tau_max, 64.0 * step)
         n_points = int(math.ceil(tau_max / step)) + STENCIL[-1] + 2
         nodes, weights = self._gauss_rule(n_points * step)
-        values = readonly(cos_sum_uniform(nodes, weights, step, n_points))
+        values = _uniform_table(nodes, weights, step, n_points)  # shared by equal spectra
         cached = (tau_max, step, values)
         object.__setattr__(self, "_table_cache", cached)
         return cached

@@ -1,0 +1,116 @@
+"""Memoised pure array functions: a result is kept, keyed on the exact bytes of the inputs.
+
+Models are rebuilt as users build them (a new :class:`vbi.Problem`, a new beam, a new
+spectrum for every call), so per-instance caches miss on the second call of the same
+analysis. The expensive pure steps under them — a beam's generalised eigenproblem, the
+correlation table of a spectrum, the pivoted Cholesky factor of an irregularity
+covariance — are functions of arrays alone; :class:`ArrayMemo` keeps their last results
+keyed on those arrays' dtype, shape and bytes (and on any plain hashable arguments), so
+equal inputs give the very same (read-only) arrays, bit for bit, whichever object asked.
+Nothing is pickled with a model: a worker process builds its own cache.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import OrderedDict
+from collections.abc import Callable
+
+import numpy as np
+
+__all__ = ["ArrayMemo", "readonly_tree"]
+
+
+def readonly_tree(value):
+    """``value`` with every ndarray in it (a tuple is walked) made read-only, in place.
+
+    Parameters
+    ----------
+    value : ndarray, tuple or anything
+        A function's result.
+
+    Returns
+    -------
+    The same object.
+    """
+    if isinstance(value, np.ndarray):
+        value.setflags(write=False)
+    elif isinstance(value, tuple):
+        for item in value:
+            readonly_tree(item)
+    return value
+
+
+def _key_of(arg):
+    if isinstance(arg, np.ndarray):
+        return ("ndarray", arg.dtype.str, arg.shape, np.ascontiguousarray(arg).tobytes())
+    hash(arg)  # a plain argument must be hashable (TypeError otherwise)
+    return arg
+
+
+class ArrayMemo:
+    """A bounded least-recently-used cache of a pure function of arrays and plain values.
+
+    Parameters
+    ----------
+    function : callable
+        Pure: its result depends only on the values of its positional arguments
+        (ndarrays compared by dtype, shape and bytes; others by ``==`` and hash).
+    maxsize : int
+        Results kept (the least recently used is dropped first), >= 1.
+
+    Raises
+    ------
+    ValueError
+        If ``maxsize`` is not an integer >= 1.
+
+    Notes
+    -----
+    Results are made read-only (:func:`readonly_tree`): every caller gets the same arrays
+    and must copy before changing them. Thread safe; the function may run twice when two
+    threads miss at once (both results are equal).
+    """
+
+    def __init__(self, function: Callable, maxsize: int):
+        if not isinstance(maxsize, int) or maxsize < 1:
+            raise ValueError(f"maxsize must be an integer >= 1, got {maxsize!r}")
+        self.function = function
+        self.maxsize = maxsize
+        self._store: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
+        self.hits = self.misses = 0
+
+    def __call__(self, *args):
+        """``function(*args)``, from the cache when the same inputs were seen.
+
+        Parameters
+        ----------
+        *args
+            The function's positional arguments.
+
+        Returns
+        -------
+        The function's result, its arrays read-only.
+        """
+        key = tuple(_key_of(a) for a in args)
+        with self._lock:
+            if key in self._store:
+                self._store.move_to_end(key)
+                self.hits += 1
+                return self._store[key]
+            self.misses += 1
+        value = readonly_tree(self.function(*args))
+        with self._lock:
+            self._store[key] = value
+            while len(self._store) > self.maxsize:
+                self._store.popitem(last=False)
+        return value
+
+    def cache_clear(self) -> None:
+        """Forget every kept result (and reset the hit and miss counts)."""
+        with self._lock:
+            self._store.clear()
+            self.hits = self.misses = 0
+
+    def __len__(self) -> int:
+        return len(self._store)
