@@ -101,7 +101,7 @@ def irregularity_covariance_factor(problem: Problem, irregularity,
     only. Pivots below ``rtol · R(0)`` are dropped. The taper window scales row (j, a)
     of the factor by ``w(v t_j)``.
     """
-    n, na = problem.n_steps, problem.vehicle.n_axles
+    n = problem.n_steps
     tol = rtol * float(irregularity.variance)
     if problem.uniform_motion:
         h = problem.speed * problem.dt

@@ -38,10 +38,12 @@ import scipy.linalg as sla
 from ..solvers.excitation import evaluate_profile, evaluate_profile_rate
 from ..solvers.outputs import OutputSpec, parse_outputs
 from ..solvers.problem import Problem
-from ..solvers.track_structure import refuse_track
+from ..solvers.track_structure import STRUCTURE_KINDS
 from .covariance import QuadratureColumns, irregularity_covariance_factor, path_length
 from .memory import check_memory
+from .smooth_run import SmoothRun
 from .statistics import Statistics
+from .track_impulses import structure_impulse_responses
 
 __all__ = ["ExplicitMap", "explicit_map", "dense_etdm", "impulse_responses", "block_toeplitz", "lag_diagonal"]
 
@@ -128,10 +130,6 @@ class ExplicitMap:
                 f"{self.n_axles} axles, outputs: {', '.join(s.name for s in self.specs)})")
 
     def __init__(self, problem: Problem, specs: tuple[OutputSpec, ...]):
-        refuse_track(problem, "the explicit map (dense ETDM)")
-        if problem.start == "static":
-            raise NotImplementedError("the explicit map with start='static' is not supported yet (its "
-                                      "gravity part assumes the zero start)")
         self.problem = problem
         self.specs = specs
         vehicle, n = problem.vehicle, problem.n_steps
@@ -141,16 +139,41 @@ class ExplicitMap:
         self._hv = impulse_responses(problem.vehicle_integrator, vehicle.L.T, n)
         hw = self._hv[0][:, :, list(vehicle.wheel_dofs)]  # (lag, source b, wheel a)
         D = block_toeplitz(hw.transpose(0, 2, 1))  # A_v,w: (N, N), block (j, p) = hw[j − p]ᵀ
-        # Steps 4–6: bridge modal impulse responses, A_b,w (Eq. 44)
-        m = problem.n_modes
+        D4 = D.reshape(n, na, n, na)
+        G = vehicle.axle_loads
+        self._rows: dict[str, np.ndarray] = {}
+        if problem.track is None:
+            self._add_modal_bridge(D4, G)
+        else:  # Steps 4–6 with a track: the structure's impulse responses at the contact points
+            A_sw, self._rows = structure_impulse_responses(problem, specs)
+            D += A_sw
+            self.A_bw_G = (A_sw @ np.tile(G, n)).reshape(n, na)
+        D[np.diag_indices(self.N)] += np.tile(1.0 / problem.axle_stiffness, n)
+        # Step 7: D block lower triangular → unit lower triangular after block scaling
+        self._diag_inv = np.linalg.inv(D4[np.arange(n), :, np.arange(n), :])  # (n, na, na)
+        for j in range(n):  # scale block row j by Δ_j⁻¹
+            D4[j] = np.tensordot(self._diag_inv[j], D4[j], axes=(1, 0))
+        self._L = D
+        self._start = None
+        if problem.start == "static":
+            # the fluctuating part is the same linear map (zero initial state); the mean is the
+            # crossing of the smooth deck from the static equilibrium, by the direct solver
+            self._start = SmoothRun(problem, specs)
+            self.B = self._start.forces[1:]
+        else:
+            self.B = self.forces_from_rhs(-self.A_bw_G)  # Eq. 46, (n, na)
+
+    def _add_modal_bridge(self, D4: np.ndarray, G: np.ndarray) -> None:
+        """Steps 4–6 without a track: the bridge's modal impulse responses, A_b,w (Eq. 44),
+        added to ``D4`` (and, with tyre damping, its rate terms)."""
+        problem = self.problem
+        n, na, m = self.n_steps, self.n_axles, problem.n_modes
         # modes are uncoupled: one batch entry loading every mode at once gives all g_m
         self._gb = tuple(g[:, 0, :] for g in
                          impulse_responses(problem.bridge_integrator, np.ones((1, m)), n))
         phi = problem.contact_modes[1:]  # (n, na, m) at t_1 … t_n
         self._phi = phi
-        D4 = D.reshape(n, na, n, na)
         g0 = self._gb[0]
-        G = vehicle.axle_loads
         self.A_bw_G = np.zeros((n, na))  # contact-point response to the axle loads, A_b,w G
         for k in range(n):
             blocks = (phi[k:] * g0[k]) @ phi[: n - k].transpose(0, 2, 1)  # (n−k, a, b)
@@ -158,14 +181,6 @@ class ExplicitMap:
             self.A_bw_G[k:] += blocks @ G
         if problem.has_contact_damping:
             self._add_contact_damping(D4, G)
-        D[np.diag_indices(self.N)] += np.tile(1.0 / problem.axle_stiffness, n)
-        # Step 7: D block lower triangular → unit lower triangular after block scaling
-        self._diag_inv = np.linalg.inv(D4[np.arange(n), :, np.arange(n), :])  # (n, na, na)
-        for j in range(n):  # scale block row j by Δ_j⁻¹
-            D4[j] = np.tensordot(self._diag_inv[j], D4[j], axes=(1, 0))
-        self._L = D
-        self.B = self.forces_from_rhs(-self.A_bw_G)  # Eq. 46, (n, na)
-        self._rows: dict[str, np.ndarray] = {}
 
     def _add_contact_damping(self, D4: np.ndarray, G: np.ndarray) -> None:
         """Tyre damping, ``F = k δ + c δ̇``: with δ̇ = dr̃/dt − (Ȧ_v,w + Ȧ_b,w) F − Ȧ_b,w G,
@@ -254,7 +269,8 @@ class ExplicitMap:
         Returns
         -------
         (…, n + 1, n_axles) ndarray
-            Contact forces, N, positive in compression, with F_0 = 0.
+            Contact forces, N, positive in compression, with F_0 = 0 (the static contact
+            forces for ``start="static"``).
 
         Raises
         ------
@@ -262,7 +278,32 @@ class ExplicitMap:
             If an array ``r`` has the wrong shape.
         """
         F = self.forces_from_rhs(self.excitation(r)) + self.B
-        return np.concatenate([np.zeros(F.shape[:-2] + (1, self.n_axles)), F], axis=-2)
+        F0 = np.broadcast_to(self.initial_forces, F.shape[:-2] + (1, self.n_axles))
+        return np.concatenate([F0, F], axis=-2)
+
+    @property
+    def initial_forces(self) -> np.ndarray:
+        """Contact forces at t_0, (n_axles,) N: zero, or the static ones for ``start="static"``."""
+        if self._start is None:
+            return np.zeros(self.n_axles)
+        return self._start.forces[0]
+
+    def initial_value(self, spec: OutputSpec) -> float:
+        """An output at t_0 (deterministic): 0, or its static value for ``start="static"``.
+
+        Parameters
+        ----------
+        spec : OutputSpec
+            A vehicle or structure output.
+
+        Returns
+        -------
+        float
+            In the output's SI unit.
+        """
+        if self._start is None:
+            return 0.0
+        return float(self._start.value(spec)[0])
 
     def _contact_values(self, r) -> np.ndarray:
         """Windowed irregularity at the contact points at t_1 … t_n, (…, n, n_axles)."""
@@ -294,11 +335,16 @@ class ExplicitMap:
         Raises
         ------
         ValueError
-            For contact forces and wheel unloading, which are F itself and have no rows.
+            For contact forces and wheel unloading, which are F itself and have no rows;
+            with a track, for a structure output the map was not built with (its rows
+            come from the impulse runs of :mod:`vbi.stochastic.track_impulses`).
         """
         if spec.name in self._rows:
             return self._rows[spec.name]
         n, na = self.n_steps, self.n_axles
+        if spec.kind in STRUCTURE_KINDS and self.problem.track is not None:
+            raise ValueError(f"output {spec.name!r}: with a track the explicit map keeps the rows of the "
+                             f"outputs it was built with; build it with outputs=[..., {spec.name!r}]")
         if spec.kind == "vehicle":
             kernel = self._hv[spec.order][:, :, spec.index]  # (lag, source b)
             rows = block_toeplitz(kernel[:, None, :])  # (n, n·n_axles)
@@ -317,7 +363,9 @@ class ExplicitMap:
         return rows
 
     def gravity_part(self, spec: OutputSpec) -> np.ndarray:
-        """The deterministic part of a bridge output due to the axle loads G.
+        """The deterministic part c of an output, ``y = Ã F + c``: the structure's response to
+        the axle loads G (zero start), or with ``start="static"`` the smooth crossing from
+        the static state less ``Ã B`` (so that ``Ã B + c`` is that crossing).
 
         Parameters
         ----------
@@ -327,9 +375,11 @@ class ExplicitMap:
         Returns
         -------
         (n,) ndarray
-            At t_1 … t_n in the output's SI unit; zeros for vehicle outputs.
+            At t_1 … t_n in the output's SI unit; zeros for vehicle outputs from the zero start.
         """
-        if spec.kind != "bridge":
+        if self._start is not None:
+            return self._start.value(spec)[1:] - self.rows(spec) @ self.B.reshape(-1)
+        if spec.kind not in STRUCTURE_KINDS:
             return np.zeros(self.n_steps)
         G = np.broadcast_to(self.problem.vehicle.axle_loads, (self.n_steps, self.n_axles))
         return self.rows(spec) @ G.reshape(-1)
@@ -347,7 +397,7 @@ class ExplicitMap:
         Returns
         -------
         (…, n + 1) ndarray, or (…, n + 1, n_axles) for contact forces and wheel unloading
-            In the output's SI unit; zero at t_0.
+            In the output's SI unit; at t_0 zero, or the static value for ``start="static"``.
 
         Raises
         ------
@@ -364,7 +414,7 @@ class ExplicitMap:
             return -F / self.problem.vehicle.axle_loads
         flat = F[..., 1:, :].reshape(F.shape[:-2] + (self.N,))
         y = flat @ self.rows(spec).T + self.gravity_part(spec)
-        return np.concatenate([np.zeros(y.shape[:-1] + (1,)), y], axis=-1)
+        return np.concatenate([np.full(y.shape[:-1] + (1,), self.initial_value(spec)), y], axis=-1)
 
 
 def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
@@ -374,9 +424,15 @@ def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
     Parameters
     ----------
     problem : Problem
-        A linear problem.
+        A linear problem: with or without a track (with one, the structure's impulse
+        responses at the contact points, :mod:`vbi.stochastic.track_impulses`), from the
+        zero or the static start (``start="static"``: the same map, B and the
+        deterministic parts from the smooth crossing from the static state,
+        :mod:`vbi.stochastic.smooth_run`).
     outputs : iterable of str, optional
         Output names whose rows the map keeps; default :func:`vbi.solvers.default_outputs`.
+        With a track the rows of structure outputs are made while the map is built:
+        name here every structure output the map will be asked for.
     max_memory : float, optional
         Bytes the map may take; default 70 % of the available memory
         (:func:`etdm_memory_estimate`).
@@ -449,7 +505,7 @@ def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], me
                 # cov(F(t_{j−1}), F(t_j)); F(t_0) = 0 is deterministic
                 force_lag = np.vstack([np.zeros((1, na)), np.einsum("jaq,jaq->ja", Z3[:-1], Z3[1:])])
             scale = 1.0 if spec.kind == "contact" else -1.0 / problem.vehicle.axle_loads
-            mean[spec.name] = np.vstack([np.zeros((1, na)), EF * scale])
+            mean[spec.name] = np.vstack([emap.initial_forces[None, :] * scale, EF * scale])
             std[spec.name] = np.vstack([np.zeros((1, na)), force_sd * np.abs(scale)])
             lag[spec.name] = np.vstack([np.zeros((1, na)), force_lag * scale**2])
             continue
@@ -457,7 +513,7 @@ def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], me
         mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
         Y = rows @ Z
         sd = np.sqrt(np.einsum("jq,jq->j", Y, Y))  # Eqs. 54–55, variance
-        mean[spec.name] = np.concatenate([zero, mu])
+        mean[spec.name] = np.concatenate([[emap.initial_value(spec)], mu])
         std[spec.name] = np.concatenate([zero, sd])
         lag[spec.name] = np.concatenate([zero, zero, np.einsum("jq,jq->j", Y[:-1], Y[1:])])
     return Statistics(

@@ -182,11 +182,9 @@ def etdm(problem: Problem, irregularity=None, *, outputs: Iterable[str] | None =
         return etdm_gaussian(problem, irregularity, specs, mean_profile, options["factor_rtol"], start)
     if problem.moving_loads:  # no dynamics: the deterministic bridge response, std 0
         method = "marching"
-    if problem.start == "static" or problem.track is not None:  # the explicit map: zero start, no track
-        if method == "dense":
-            what = "with a track" if problem.track is not None else "with start='static'"
-            raise NotImplementedError(f"dense ETDM {what} is not supported yet; use method='marching' "
-                                      f"(or 'auto')")
+    if (problem.start == "static" or problem.track is not None) and method == "auto":
+        # dense runs both (the track's impulse responses, the static start's mean); "auto" keeps
+        # marching for them, as before dense could: their results do not change
         method = "marching"
     if method == "auto":
         method = _auto_method(problem, len(specs), given)

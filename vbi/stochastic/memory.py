@@ -11,7 +11,8 @@ __all__ = ["etdm_memory_estimate", "available_memory", "check_memory"]
 
 
 def etdm_memory_estimate(problem: Problem, n_outputs: int = 6) -> int:
-    """Peak memory of dense ETDM for ``problem``: about four N × N matrices, N = n·n_axles.
+    """Peak memory of dense ETDM for ``problem``: about four N × N matrices, N = n·n_axles
+    (with a track also the structure states of the N impulses, N × DOFs, seven times).
 
     Parameters
     ----------
@@ -32,7 +33,10 @@ def etdm_memory_estimate(problem: Problem, n_outputs: int = 6) -> int:
     """
     n, na = problem.n_steps, problem.vehicle.n_axles
     N = n * na
-    return int(8 * (4 * N * N + n_outputs * n * N + 2 * N * problem.n_modes))
+    extra = 2 * N * problem.n_modes
+    if getattr(problem, "track", None) is not None:  # the N impulses' structure states while they march
+        extra = 7 * N * problem.track_structure.n_dof
+    return int(8 * (4 * N * N + n_outputs * n * N + extra))
 
 
 def available_memory() -> int:
