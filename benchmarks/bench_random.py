@@ -18,10 +18,19 @@ Table B — ETDM scaling (simplified model)
     sees every NumPy allocation but not BLAS/LAPACK-internal buffers), beside
     ``vbi.etdm_memory_estimate``. ``--quick`` skips 200 elements × 0.005 s.
 
-Aims printed (not asserted): ETDM ≤ 0.5 s per model at the paper example, ≤ 10 s at
-Δt = 0.005 s.
+Table W — the paper example dense ETDM, warm
+    ``vbi.etdm(vbi.paper_problem(), None, variant="dense")`` (the paper's spectrum, Eq. 56,
+    and the default outputs) exactly as a user calls it a second time: a new Problem and a
+    new spectrum every call, after two untimed calls (SymPy lambdify, and whatever the
+    package keeps for equal inputs, :mod:`vbi._memo`). Median and minimum of 15 (5 with
+    ``--quick``); the minimum is the one to compare on a shared machine. Printed twice: with
+    the machine's BLAS threads and with one (``threadpoolctl``), since the two cores may be
+    shared.
 
-Usage: python benchmarks/bench_random.py [--quick] [--markdown] [--out FILE]
+Aims printed (not asserted): ETDM ≤ 0.5 s per model at the paper example, ≤ 10 s at
+Δt = 0.005 s; the warm dense call ≤ 0.12 s (issue 22).
+
+Usage: python benchmarks/bench_random.py [--quick] [--markdown] [--out FILE] [--warm-only]
 """
 
 from __future__ import annotations
@@ -43,6 +52,7 @@ N_MC = 1000
 DTS = (0.02, 0.01, 0.005)
 ELEMENTS = (50, 100, 200)
 AIM_PAPER, AIM_FINE = 0.5, 10.0
+AIM_WARM = 0.12
 
 
 # ------------------------------------------------------------------ the timed analyses
@@ -146,13 +156,42 @@ def table_b(rep: bu.Report, quick: bool) -> None:
                "peak memory", "vbi estimate", "aim"], rows)
 
 
+def run_warm_dense():
+    """The paper example's dense ETDM as a user calls it: new Problem, the paper's spectrum."""
+    return vbi.etdm(vbi.paper_problem(), None, variant="dense")
+
+
+def table_w(rep: bu.Report, quick: bool) -> None:
+    from threadpoolctl import threadpool_limits
+
+    n_rep = 5 if quick else 15
+    run_warm_dense()  # SymPy lambdify; the kept eigen-solve, correlation table and factor
+    run_warm_dense()
+    rows = []
+    for label, limit in (("machine's BLAS threads", None), ("1 BLAS thread", 1)):
+        with threadpool_limits(limits=limit, user_api="blas"):
+            times, stats = bu.repeat(run_warm_dense, n_rep)
+        t_min, t_med = min(times), bu.median(times)
+        rows.append([f"paper example dense ETDM, warm ({label})", f"{n_rep}", bu.fmt_s(t_med),
+                     bu.fmt_s(t_min), stats.info["n_unknowns"], stats.info["covariance_rank"],
+                     bu.aim(t_min, AIM_WARM)])
+    rep.heading("Table W — the paper example dense ETDM, warm")
+    rep.line("`vbi.etdm(vbi.paper_problem(), None, variant=\"dense\")`, default outputs, a new "
+             "Problem and spectrum per call, after two untimed calls.")
+    rep.table(["analysis", "repeats", "median", "min", "N unknowns", "cov. rank", "aim (min)"], rows)
+
+
 def main() -> None:
-    args = bu.parser(__doc__.splitlines()[0]).parse_args()
+    p = bu.parser(__doc__.splitlines()[0])
+    p.add_argument("--warm-only", action="store_true", help="only Table W (the warm dense call)")
+    args = p.parse_args()
     rep = bu.Report(args.markdown)
     rep.heading("Random vibration: ETDM and Monte Carlo")
     rep.line(f"Machine: {bu.machine_line()}")
-    table_a(rep, args.quick)
-    table_b(rep, args.quick)
+    table_w(rep, args.quick)
+    if not args.warm_only:
+        table_a(rep, args.quick)
+        table_b(rep, args.quick)
     rep.line(f"Load average (1 min) at the end: {bu.load_average():.2f}.")
     rep.write(args.out)
 

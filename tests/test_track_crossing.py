@@ -179,20 +179,14 @@ def test_what_a_track_does_not_support_yet_says_so():
     problem = small_problem()
     with pytest.raises(ValueError, match="solver='direct'"):
         vbi.simulate(problem, solver="iteration")  # the whole-process iteration cannot converge
-    for call in (lambda: vbi.etdm(problem, outputs=["bridge_midspan"], variant="dense"),
-                 lambda: vbi.explicit_map(problem),
-                 lambda: vbi.stationary_std(problem, vbi.German("low"), outputs=["body_bounce"])):
-        with pytest.raises(NotImplementedError, match="track"):
-            call()
+    with pytest.raises(NotImplementedError, match="with a track: the rail rests on discrete sleepers"):
+        vbi.stationary_std(problem, vbi.German("low"), outputs=["body_bounce"])  # cyclostationary
     with pytest.raises(NotImplementedError, match="contact='loss' with a track"):
         problem.replace(contact="loss")
     with pytest.raises(TypeError, match="vbi.Track"):
         problem.replace(track="ballasted")
     with pytest.raises(ValueError, match="start must be one of"):
         problem.replace(start="rest")
-    no_track = vbi.paper_problem(dt=0.01).replace(start="static")
-    with pytest.raises(NotImplementedError, match="dense ETDM with start='static'"):
-        vbi.etdm(no_track, outputs=["bridge_midspan"], variant="dense")
 
 
 def test_problem_stays_immutable_and_prints_its_track():

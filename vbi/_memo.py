@@ -71,9 +71,12 @@ class ArrayMemo:
     threads miss at once (both results are equal).
     """
 
+    _every: list[ArrayMemo] = []
+
     def __init__(self, function: Callable, maxsize: int):
         if not isinstance(maxsize, int) or maxsize < 1:
             raise ValueError(f"maxsize must be an integer >= 1, got {maxsize!r}")
+        ArrayMemo._every.append(self)
         self.function = function
         self.maxsize = maxsize
         self._store: OrderedDict = OrderedDict()
@@ -111,6 +114,12 @@ class ArrayMemo:
         with self._lock:
             self._store.clear()
             self.hits = self.misses = 0
+
+    @classmethod
+    def clear_all(cls) -> None:
+        """:meth:`cache_clear` on every ArrayMemo made so far (e.g. to time a cold call)."""
+        for memo in cls._every:
+            memo.cache_clear()
 
     def __len__(self) -> int:
         return len(self._store)

@@ -89,6 +89,9 @@ def etdm(problem: Problem, irregularity=None, *, outputs: Iterable[str] | None =
         means then equal :func:`vbi.simulate` on ``mean_profile``.
     variant : {"auto", "dense", "marching"}
         The ETDM variant (see the module); ``Statistics.info["method"]`` says which ran.
+        Dense runs with a track (the structure's impulse responses,
+        :mod:`vbi.stochastic.track_impulses`) and from ``start="static"`` too; for those
+        "auto" picks marching, as it did before dense could.
         Before this release ``method=``, still accepted with a DeprecationWarning.
     factor_rtol : float, optional
         Marching and Gaussian: the covariance factor from the spectrum's quadrature

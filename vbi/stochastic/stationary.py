@@ -33,7 +33,6 @@ from .._progress import progress_bar, show_progress
 from ..solvers.integrators import amplification_matrices
 from ..solvers.outputs import parse_outputs
 from ..solvers.problem import Problem
-from ..solvers.track_structure import refuse_track
 from ..track.registry import as_spectrum
 
 __all__ = ["stationary_std", "one_sided_psd", "band_of"]
@@ -86,10 +85,19 @@ def stationary_std(problem: Problem, irregularity, *, outputs: Iterable[str],
         An unknown keyword (naming the nearest valid one).
     ValueError
         Bridge outputs, moving loads or a nonlinear problem.
+    NotImplementedError
+        With a track: over discrete sleepers the response is cyclostationary (period l/v),
+        not stationary (the message says what to use instead).
     """
     spectrum = as_spectrum(irregularity)
     show_progress(progress)  # checks the value before any work
-    refuse_track(problem, "vbi.stationary_std")
+    if problem.track is not None:
+        raise NotImplementedError(
+            "vbi.stationary_std with a track: the rail rests on discrete sleepers, so the wheel–rail "
+            "receptance is periodic in x with the sleeper spacing l, the system the wheels see is "
+            "periodically time-varying (period l/v) and the response to a stationary irregularity is "
+            "cyclostationary, not stationary: there is no one stationary std. vbi.etdm (dense or marching) "
+            "over a long approach gives the std at every instant, its variation over a sleeper bay included")
     specs = parse_outputs(problem, outputs)
     for s in specs:
         if s.kind == "bridge":
