@@ -23,9 +23,9 @@ Table W — the paper example dense ETDM, warm
     and the default outputs) exactly as a user calls it a second time: a new Problem and a
     new spectrum every call, after two untimed calls (SymPy lambdify, and whatever the
     package keeps for equal inputs, :mod:`vbi._memo`). Median and minimum of 15 (5 with
-    ``--quick``); the minimum is the one to compare on a shared machine. Printed twice: with
-    the machine's BLAS threads and with one (``threadpoolctl``), since the two cores may be
-    shared.
+    ``--quick``), and the least CPU (process) time of a call; the minimum is the one to
+    compare on a shared machine. Printed twice: with the machine's BLAS threads and with
+    one (``threadpoolctl``), since the two cores may be shared.
 
 Aims printed (not asserted): ETDM ≤ 0.5 s per model at the paper example, ≤ 10 s at
 Δt = 0.005 s; the warm dense call ≤ 0.12 s (issue 22).
@@ -35,6 +35,7 @@ Usage: python benchmarks/bench_random.py [--quick] [--markdown] [--out FILE] [--
 
 from __future__ import annotations
 
+import time
 import tracemalloc
 
 import _benchutil as bu
@@ -169,16 +170,27 @@ def table_w(rep: bu.Report, quick: bool) -> None:
     run_warm_dense()
     rows = []
     for label, limit in (("machine's BLAS threads", None), ("1 BLAS thread", 1)):
+        cpu = []
+
+        def timed():
+            c0 = time.process_time()
+            out = run_warm_dense()
+            cpu.append(time.process_time() - c0)
+            return out
+
         with threadpool_limits(limits=limit, user_api="blas"):
-            times, stats = bu.repeat(run_warm_dense, n_rep)
+            times, stats = bu.repeat(timed, n_rep)
         t_min, t_med = min(times), bu.median(times)
         rows.append([f"paper example dense ETDM, warm ({label})", f"{n_rep}", bu.fmt_s(t_med),
-                     bu.fmt_s(t_min), stats.info["n_unknowns"], stats.info["covariance_rank"],
-                     bu.aim(t_min, AIM_WARM)])
+                     bu.fmt_s(t_min), bu.fmt_s(min(cpu)), stats.info["n_unknowns"],
+                     stats.info["covariance_rank"], bu.aim(t_min, AIM_WARM)])
     rep.heading("Table W — the paper example dense ETDM, warm")
     rep.line("`vbi.etdm(vbi.paper_problem(), None, variant=\"dense\")`, default outputs, a new "
              "Problem and spectrum per call, after two untimed calls.")
-    rep.table(["analysis", "repeats", "median", "min", "N unknowns", "cov. rank", "aim (min)"], rows)
+    rep.line("CPU: the least process time of one call (all threads); on a loaded machine the wall time "
+             "of one BLAS thread approaches it only when a core is free.")
+    rep.table(["analysis", "repeats", "median", "min", "CPU (min)", "N unknowns", "cov. rank", "aim (min)"],
+              rows)
 
 
 def main() -> None:

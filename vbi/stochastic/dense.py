@@ -76,10 +76,13 @@ def block_toeplitz(blocks: np.ndarray) -> np.ndarray:
         In row-major (j, a, p, b) order.
     """
     n, na, nb = blocks.shape
-    out = np.zeros((n, na, n, nb))
-    for k in range(n):
-        lag_diagonal(out, k)[...] = blocks[k]
-    return out.reshape(n * na, n * nb)
+    padded = np.zeros((2 * n - 1, na, nb))  # lags −(n − 1) … n − 1, zero below 0
+    padded[n - 1:] = blocks
+    s0, s1, s2 = padded.strides
+    # view[j, a, p, b] = padded[n − 1 + j − p, a, b]: one strided gather, copied once
+    view = np.lib.stride_tricks.as_strided(padded[n - 1:], shape=(n, na, n, nb), strides=(s0, s1, -s0, s2),
+                                           writeable=False)
+    return view.reshape(n * na, n * nb)
 
 
 def lag_diagonal(D4: np.ndarray, k: int) -> np.ndarray:
@@ -101,6 +104,8 @@ def lag_diagonal(D4: np.ndarray, k: int) -> np.ndarray:
     """
     n, na, _, nb = D4.shape
     s0, s1, s2, s3 = D4.strides
+    if D4.flags.c_contiguous:  # the ndarray constructor: a view at a small fraction of as_strided's cost
+        return np.ndarray((n - k, na, nb), D4.dtype, buffer=D4, offset=k * s0, strides=(s0 + s2, s1, s3))
     return np.lib.stride_tricks.as_strided(D4[k:], shape=(n - k, na, nb), strides=(s0 + s2, s1, s3))
 
 
@@ -474,6 +479,37 @@ def damped_input_factor(problem: Problem, irregularity, rtol: float, ratio: np.n
     return U.transpose(0, 2, 1).reshape(problem.n_steps * problem.vehicle.n_axles, -1)
 
 
+def causal_product(rows: np.ndarray, Z: np.ndarray, n_axles: int, n_blocks: int = 8) -> np.ndarray:
+    """``rows @ Z`` for causal output rows: row j is zero beyond the forces at t_1 … t_j.
+
+    The rows are split into ``n_blocks`` bands of steps; band [j0, j1) multiplies only the
+    first ``j1 · n_axles`` columns, so about (n_blocks + 1) / (2 n_blocks) of the full
+    product's flops (56 % for 8) are spent; the exact zeros skipped change nothing but the
+    order of the BLAS sums (rounding).
+
+    Parameters
+    ----------
+    rows : (n, n · n_axles) ndarray
+        Ã of one output, zero where the column's step is after the row's.
+    Z : (n · n_axles, q) ndarray
+        Force columns, rows (step, axle).
+    n_axles : int
+        Axles.
+    n_blocks : int
+        Bands of steps.
+
+    Returns
+    -------
+    (n, q) ndarray
+    """
+    n = rows.shape[0]
+    out = np.empty((n, Z.shape[1]))
+    edges = np.linspace(0, n, min(n_blocks, n) + 1).round().astype(int)
+    for j0, j1 in zip(edges[:-1], edges[1:]):
+        out[j0:j1] = rows[j0:j1, : j1 * n_axles] @ Z[: j1 * n_axles]
+    return out
+
+
 def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], mean_profile=None,
                max_memory: float | None = None, rank_rtol: float = 1e-12,
                start: float | None = None) -> Statistics:
@@ -497,6 +533,7 @@ def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], me
     zero = np.zeros(1)
     mean, std, lag = {}, {}, {}
     force_sd = force_lag = None
+    formed = {}
     for spec in emap.specs:
         if spec.kind in ("contact", "unloading"):
             if force_sd is None:
@@ -509,9 +546,12 @@ def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], me
             std[spec.name] = np.vstack([np.zeros((1, na)), force_sd * np.abs(scale)])
             lag[spec.name] = np.vstack([np.zeros((1, na)), force_lag * scale**2])
             continue
-        rows = emap.rows(spec)  # Ã of Eqs. 52–53
-        mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
-        Y = rows @ Z
+        same = (spec.kind, spec.order, spec.index, spec.x, spec.quantity)  # aliases: body_bounce is Zc
+        if same not in formed:
+            rows = emap.rows(spec)  # Ã of Eqs. 52–53
+            mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
+            formed[same] = mu, causal_product(rows, Z, na)
+        mu, Y = formed[same]
         sd = np.sqrt(np.einsum("jq,jq->j", Y, Y))  # Eqs. 54–55, variance
         mean[spec.name] = np.concatenate([[emap.initial_value(spec)], mu])
         std[spec.name] = np.concatenate([zero, sd])
