@@ -41,6 +41,14 @@ def readonly_tree(value):
     return value
 
 
+def _nbytes(value) -> int:
+    if isinstance(value, np.ndarray):
+        return value.nbytes
+    if isinstance(value, tuple):
+        return sum(_nbytes(v) for v in value)
+    return 0
+
+
 def _key_of(arg):
     if isinstance(arg, np.ndarray):
         return ("ndarray", arg.dtype.str, arg.shape, np.ascontiguousarray(arg).tobytes())
@@ -58,11 +66,14 @@ class ArrayMemo:
         (ndarrays compared by dtype, shape and bytes; others by ``==`` and hash).
     maxsize : int
         Results kept (the least recently used is dropped first), >= 1.
+    max_bytes : int, optional
+        Bytes of result arrays kept at most (the least recently used dropped first; a
+        result larger than this alone is returned but not kept). Default: no limit.
 
     Raises
     ------
     ValueError
-        If ``maxsize`` is not an integer >= 1.
+        If ``maxsize`` is not an integer >= 1 or ``max_bytes`` not a positive integer.
 
     Notes
     -----
@@ -73,9 +84,12 @@ class ArrayMemo:
 
     _every: list[ArrayMemo] = []
 
-    def __init__(self, function: Callable, maxsize: int):
+    def __init__(self, function: Callable, maxsize: int, max_bytes: int | None = None):
         if not isinstance(maxsize, int) or maxsize < 1:
             raise ValueError(f"maxsize must be an integer >= 1, got {maxsize!r}")
+        if max_bytes is not None and (not isinstance(max_bytes, int) or max_bytes < 1):
+            raise ValueError(f"max_bytes must be a positive integer (bytes) or None, got {max_bytes!r}")
+        self.max_bytes = max_bytes
         ArrayMemo._every.append(self)
         self.function = function
         self.maxsize = maxsize
@@ -103,9 +117,12 @@ class ArrayMemo:
                 return self._store[key]
             self.misses += 1
         value = readonly_tree(self.function(*args))
+        size = _nbytes(value)
+        if self.max_bytes is not None and size > self.max_bytes:
+            return value  # too large to keep
         with self._lock:
             self._store[key] = value
-            while len(self._store) > self.maxsize:
+            while len(self._store) > self.maxsize or self._over_budget():
                 self._store.popitem(last=False)
         return value
 
@@ -114,6 +131,9 @@ class ArrayMemo:
         with self._lock:
             self._store.clear()
             self.hits = self.misses = 0
+
+    def _over_budget(self) -> bool:
+        return self.max_bytes is not None and sum(_nbytes(v) for v in self._store.values()) > self.max_bytes
 
     @classmethod
     def clear_all(cls) -> None:

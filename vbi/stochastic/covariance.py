@@ -143,8 +143,9 @@ def _toeplitz_factor(R: np.ndarray, tol: float) -> np.ndarray:
 
 #: the factors of the last few block-Toeplitz covariances, keyed on (R_W at the lags, tol):
 #: problems that share the spectrum, speed, Δt, steps and axle offsets (a study over the
-#: vehicle's or the bridge's parameters, or the same analysis run again) share the factor
-_block_toeplitz_factor = ArrayMemo(_toeplitz_factor, maxsize=4)
+#: vehicle's or the bridge's parameters, or the same analysis run again) share the factor;
+#: at most 256 MiB of factors are kept (the paper example's is 5 MiB)
+_block_toeplitz_factor = ArrayMemo(_toeplitz_factor, maxsize=4, max_bytes=256 * 2**20)
 
 
 def covariance_columns(problem: Problem, irregularity, factor_rtol: float,
