@@ -82,7 +82,7 @@ def block_toeplitz(blocks: np.ndarray) -> np.ndarray:
     # view[j, a, p, b] = padded[n − 1 + j − p, a, b]: one strided gather, copied once
     view = np.lib.stride_tricks.as_strided(padded[n - 1:], shape=(n, na, n, nb), strides=(s0, s1, -s0, s2),
                                            writeable=False)
-    return view.reshape(n * na, n * nb)
+    return view.copy().reshape(n * na, n * nb)  # C order, writeable
 
 
 def lag_diagonal(D4: np.ndarray, k: int) -> np.ndarray:
