@@ -9,6 +9,9 @@ The nine steps of Section 5.4, and how each is done here:
      and A_b,w (Eq. 44). In modal coordinates the impulse response of every mode is
      one scalar sequence ``g_m[k]``; only the load's position changes with ``p``:
      ``A_b,w[(j, a), (p, b)] = Σ_m φ_m(x_a(t_j)) g_m[j − p] φ_m(x_b(t_p))``.
+     With a track the structure under the wheels (track and modes) is not modal: its
+     A_s,w takes one unit impulse per unknown force, marched as one batch
+     (:mod:`vbi.stochastic.track_impulses`), which also gives the structure outputs' rows.
 7.   Compatibility (Eq. 42) gives ``F = A r + B`` (Eqs. 45–46) with
      ``A = D⁻¹``, ``D = A_v,w + A_b,w + I/k``, ``B = −A A_b,w G`` (signs: the bridge carries
      ``−(G + F)``, see the README). D is block lower triangular (causality); scaling each
@@ -118,14 +121,17 @@ class ExplicitMap:
     Parameters
     ----------
     problem : Problem
-        A linear problem.
+        A linear problem, with or without a track, from the zero or the static start
+        (see :func:`explicit_map`).
     specs : tuple of OutputSpec
-        The parsed outputs whose rows are kept (:func:`vbi.solvers.parse_outputs`).
+        The parsed outputs whose rows are kept (:func:`vbi.solvers.parse_outputs`); with a
+        track the structure outputs' rows are made only for these.
 
     Attributes
     ----------
     B : (n, n_axles) ndarray
-        The deterministic part of the contact forces, N (Eq. 46).
+        The deterministic part of the contact forces, N (Eq. 46; from the static start the
+        smooth crossing's forces, :mod:`vbi.stochastic.smooth_run`).
     n_steps, n_axles, N : int
         Steps n, axles, and the number of unknown forces N = n · n_axles.
     """
