@@ -132,11 +132,8 @@ def test_what_the_rigid_contact_refuses():
     no_track = coach_problem(track=None, start="zero", contact="rigid")
     with pytest.raises(ValueError, match="solver='direct'"):
         vbi.simulate(no_track, PROFILE, solver="iteration")
-    for call in (lambda: vbi.etdm(no_track, outputs=["bridge_midspan"], variant="dense"),
-                 lambda: vbi.explicit_map(no_track),
-                 lambda: vbi.stationary_std(no_track, vbi.German("low"), outputs=["body_bounce"])):
-        with pytest.raises(NotImplementedError, match="rigid"):
-            call()
+    with pytest.raises(NotImplementedError, match="rigid"):  # dense ETDM runs it: test_dense_track
+        vbi.stationary_std(no_track, vbi.German("low"), outputs=["body_bounce"])
     with pytest.raises(ValueError, match="contact_damping"):
         no_track.replace(contact_damping=1e4)
     loads = vbi.MovingLoads(axle_offsets=[0.0], axle_loads=[1e5])

@@ -43,7 +43,7 @@ from .output_spec import OutputSpec
 from .sparse_newmark import SparseNewmark
 
 __all__ = ["Track", "TrackStructure", "TRACK_OUTPUT_KINDS", "STRUCTURE_KINDS", "parse_track_output",
-           "check_track", "refuse_track"]
+           "check_track"]
 
 #: output kinds on the track: ``"rail@X"``, ``"sleeper@X"``, ``"ballast@X"`` (m, upward)
 TRACK_OUTPUT_KINDS = ("rail", "sleeper", "ballast")
@@ -220,35 +220,6 @@ def check_track(track, problem):
                                   "supported yet (the track engine solves the contact forces only); "
                                   "without a track, vbi.simulate(..., solver='newton') takes them")
     return track
-
-
-def refuse_track(problem, what: str) -> None:
-    """Refuse what the engines without the coupled march do not support yet.
-
-    The explicit map (dense ETDM) and the stationary vehicle response call it: neither
-    takes a track, nor the rigid contact (both are built on the contact springs' 1/k).
-
-    Parameters
-    ----------
-    problem : vbi.Problem
-        The problem to check.
-    what : str
-        The engine, for the message.
-
-    Raises
-    ------
-    NotImplementedError
-        When ``problem`` has a track or ``contact="rigid"``, naming the methods that do
-        take it.
-    """
-    if getattr(problem, "track", None) is not None:
-        raise NotImplementedError(
-            f"{what} with a track is not supported yet; vbi.simulate and vbi.monte_carlo "
-            f"(solver='direct'), marching ETDM and vbi.pem are")
-    if getattr(problem, "contact", None) == "rigid":
-        raise NotImplementedError(
-            f"{what} with contact='rigid' is not supported (it is built on the contact springs); "
-            f"vbi.simulate and vbi.monte_carlo (solver='direct'), marching ETDM and vbi.pem take it")
 
 
 def parse_track_output(problem, name: str, base: str, order: int) -> OutputSpec | None:

@@ -9,6 +9,9 @@ The nine steps of Section 5.4, and how each is done here:
      and A_b,w (Eq. 44). In modal coordinates the impulse response of every mode is
      one scalar sequence ``g_m[k]``; only the load's position changes with ``p``:
      ``A_b,w[(j, a), (p, b)] = Σ_m φ_m(x_a(t_j)) g_m[j − p] φ_m(x_b(t_p))``.
+     With a track the structure under the wheels (track and modes) is not modal: its
+     A_s,w takes one unit impulse per unknown force, marched as one batch
+     (:mod:`vbi.stochastic.track_impulses`), which also gives the structure outputs' rows.
 7.   Compatibility (Eq. 42) gives ``F = A r + B`` (Eqs. 45–46) with
      ``A = D⁻¹``, ``D = A_v,w + A_b,w + I/k``, ``B = −A A_b,w G`` (signs: the bridge carries
      ``−(G + F)``, see the README). D is block lower triangular (causality); scaling each
@@ -38,12 +41,14 @@ import scipy.linalg as sla
 from ..solvers.excitation import evaluate_profile, evaluate_profile_rate
 from ..solvers.outputs import OutputSpec, parse_outputs
 from ..solvers.problem import Problem
-from ..solvers.track_structure import refuse_track
+from ..solvers.track_structure import STRUCTURE_KINDS
 from .covariance import QuadratureColumns, irregularity_covariance_factor, path_length
 from .memory import check_memory
+from .smooth_run import SmoothRun
 from .statistics import Statistics
+from .track_impulses import structure_impulse_responses
 
-__all__ = ["ExplicitMap", "explicit_map", "dense_etdm", "impulse_responses", "block_toeplitz"]
+__all__ = ["ExplicitMap", "explicit_map", "dense_etdm", "impulse_responses", "block_toeplitz", "lag_diagonal"]
 
 
 def impulse_responses(integrator, n_inputs_to_dofs: np.ndarray, n_steps: int):
@@ -63,14 +68,48 @@ def impulse_responses(integrator, n_inputs_to_dofs: np.ndarray, n_steps: int):
 def block_toeplitz(blocks: np.ndarray) -> np.ndarray:
     """Causal block-Toeplitz matrix: block (j, p) is ``blocks[j − p]`` for j ≥ p, else 0.
 
-    blocks : (n, a, b) → (n·a, n·b), gathered straight into row-major (j, a, p, b) order.
+    Parameters
+    ----------
+    blocks : (n, a, b) ndarray
+        Block k is the one at lag j − p = k.
+
+    Returns
+    -------
+    (n·a, n·b) ndarray
+        In row-major (j, a, p, b) order.
     """
     n, na, nb = blocks.shape
-    padded = np.concatenate([blocks, np.zeros((1, na, nb))])  # index n: the zero block
-    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
-    lag = np.where(lag >= 0, lag, n)[:, None, :, None]
-    out = padded[lag, np.arange(na)[None, :, None, None], np.arange(nb)[None, None, None, :]]
-    return out.reshape(n * na, n * nb)
+    padded = np.zeros((2 * n - 1, na, nb))  # lags −(n − 1) … n − 1, zero below 0
+    padded[n - 1:] = blocks
+    s0, s1, s2 = padded.strides
+    # view[j, a, p, b] = padded[n − 1 + j − p, a, b]: one strided gather, copied once
+    view = np.lib.stride_tricks.as_strided(padded[n - 1:], shape=(n, na, n, nb), strides=(s0, s1, -s0, s2),
+                                           writeable=False)
+    return view.copy().reshape(n * na, n * nb)  # C order, writeable
+
+
+def lag_diagonal(D4: np.ndarray, k: int) -> np.ndarray:
+    """The blocks (k + i, :, i, :), i = 0 … n − k − 1, of a (n, a, n, b) array, as a view.
+
+    A strided view (no copy, writeable when ``D4`` is): ``view[i] is D4[k + i, :, i, :]``,
+    so adding to it adds to the k-th block sub-diagonal in place.
+
+    Parameters
+    ----------
+    D4 : (n, a, n, b) ndarray
+        A block matrix split into its (step, row, step, column) indices.
+    k : int
+        The lag j − p, 0 <= k < n.
+
+    Returns
+    -------
+    (n − k, a, b) ndarray view
+    """
+    n, na, _, nb = D4.shape
+    s0, s1, s2, s3 = D4.strides
+    if D4.flags.c_contiguous:  # the ndarray constructor: a view at a small fraction of as_strided's cost
+        return np.ndarray((n - k, na, nb), D4.dtype, buffer=D4, offset=k * s0, strides=(s0 + s2, s1, s3))
+    return np.lib.stride_tricks.as_strided(D4[k:], shape=(n - k, na, nb), strides=(s0 + s2, s1, s3))
 
 
 class ExplicitMap:
@@ -82,14 +121,17 @@ class ExplicitMap:
     Parameters
     ----------
     problem : Problem
-        A linear problem.
+        A linear problem, with or without a track, from the zero or the static start
+        (see :func:`explicit_map`).
     specs : tuple of OutputSpec
-        The parsed outputs whose rows are kept (:func:`vbi.solvers.parse_outputs`).
+        The parsed outputs whose rows are kept (:func:`vbi.solvers.parse_outputs`); with a
+        track the structure outputs' rows are made only for these.
 
     Attributes
     ----------
     B : (n, n_axles) ndarray
-        The deterministic part of the contact forces, N (Eq. 46).
+        The deterministic part of the contact forces, N (Eq. 46; from the static start the
+        smooth crossing's forces, :mod:`vbi.stochastic.smooth_run`).
     n_steps, n_axles, N : int
         Steps n, axles, and the number of unknown forces N = n · n_axles.
     """
@@ -99,10 +141,6 @@ class ExplicitMap:
                 f"{self.n_axles} axles, outputs: {', '.join(s.name for s in self.specs)})")
 
     def __init__(self, problem: Problem, specs: tuple[OutputSpec, ...]):
-        refuse_track(problem, "the explicit map (dense ETDM)")
-        if problem.start == "static":
-            raise NotImplementedError("the explicit map with start='static' is not supported yet (its "
-                                      "gravity part assumes the zero start)")
         self.problem = problem
         self.specs = specs
         vehicle, n = problem.vehicle, problem.n_steps
@@ -112,31 +150,48 @@ class ExplicitMap:
         self._hv = impulse_responses(problem.vehicle_integrator, vehicle.L.T, n)
         hw = self._hv[0][:, :, list(vehicle.wheel_dofs)]  # (lag, source b, wheel a)
         D = block_toeplitz(hw.transpose(0, 2, 1))  # A_v,w: (N, N), block (j, p) = hw[j − p]ᵀ
-        # Steps 4–6: bridge modal impulse responses, A_b,w (Eq. 44)
-        m = problem.n_modes
-        # modes are uncoupled: one batch entry loading every mode at once gives all g_m
-        self._gb = tuple(g[:, 0, :] for g in
-                         impulse_responses(problem.bridge_integrator, np.ones((1, m)), n))
-        phi = problem.contact_modes[1:]  # (n, na, m) at t_1 … t_n
-        self._phi = phi
         D4 = D.reshape(n, na, n, na)
-        g0 = self._gb[0]
         G = vehicle.axle_loads
-        self.A_bw_G = np.zeros((n, na))  # contact-point response to the axle loads, A_b,w G
-        for k in range(n):
-            blocks = (phi[k:] * g0[k]) @ phi[: n - k].transpose(0, 2, 1)  # (n−k, a, b)
-            D4[np.arange(k, n), :, np.arange(n - k), :] += blocks
-            self.A_bw_G[k:] += blocks @ G
-        if problem.has_contact_damping:
-            self._add_contact_damping(D4, G)
-        D[np.diag_indices(self.N)] += np.tile(1.0 / problem.axle_stiffness, n)
+        self._rows: dict[str, np.ndarray] = {}
+        if problem.track is None:
+            self._add_modal_bridge(D4, G)
+        else:  # Steps 4–6 with a track: the structure's impulse responses at the contact points
+            A_sw, self._rows = structure_impulse_responses(problem, specs)
+            D += A_sw
+            self.A_bw_G = (A_sw @ np.tile(G, n)).reshape(n, na)
+        D[np.diag_indices(self.N)] += np.tile(problem.contact_compliance, n)  # 1/k; 0 when rigid
         # Step 7: D block lower triangular → unit lower triangular after block scaling
         self._diag_inv = np.linalg.inv(D4[np.arange(n), :, np.arange(n), :])  # (n, na, na)
         for j in range(n):  # scale block row j by Δ_j⁻¹
             D4[j] = np.tensordot(self._diag_inv[j], D4[j], axes=(1, 0))
         self._L = D
-        self.B = self.forces_from_rhs(-self.A_bw_G)  # Eq. 46, (n, na)
-        self._rows: dict[str, np.ndarray] = {}
+        self._start = None
+        if problem.start == "static":
+            # the fluctuating part is the same linear map (zero initial state); the mean is the
+            # crossing of the smooth deck from the static equilibrium, by the direct solver
+            self._start = SmoothRun(problem, specs)
+            self.B = self._start.forces[1:]
+        else:
+            self.B = self.forces_from_rhs(-self.A_bw_G)  # Eq. 46, (n, na)
+
+    def _add_modal_bridge(self, D4: np.ndarray, G: np.ndarray) -> None:
+        """Steps 4–6 without a track: the bridge's modal impulse responses, A_b,w (Eq. 44),
+        added to ``D4`` (and, with tyre damping, its rate terms)."""
+        problem = self.problem
+        n, na, m = self.n_steps, self.n_axles, problem.n_modes
+        # modes are uncoupled: one batch entry loading every mode at once gives all g_m
+        self._gb = tuple(g[:, 0, :] for g in
+                         impulse_responses(problem.bridge_integrator, np.ones((1, m)), n))
+        phi = problem.contact_modes[1:]  # (n, na, m) at t_1 … t_n
+        self._phi = phi
+        g0 = self._gb[0]
+        self.A_bw_G = np.zeros((n, na))  # contact-point response to the axle loads, A_b,w G
+        for k in range(n):
+            blocks = (phi[k:] * g0[k]) @ phi[: n - k].transpose(0, 2, 1)  # (n−k, a, b)
+            lag_diagonal(D4, k)[...] += blocks
+            self.A_bw_G[k:] += blocks @ G
+        if problem.has_contact_damping:
+            self._add_contact_damping(D4, G)
 
     def _add_contact_damping(self, D4: np.ndarray, G: np.ndarray) -> None:
         """Tyre damping, ``F = k δ + c δ̇``: with δ̇ = dr̃/dt − (Ȧ_v,w + Ȧ_b,w) F − Ȧ_b,w G,
@@ -161,7 +216,7 @@ class ExplicitMap:
         for k in range(n):
             rows = phi[k:] * g1[k] + xdot[k:, :, None] * psi[k:] * g0[k]  # (n−k, a, m)
             blocks = ck[None, :, None] * (rows @ phi[: n - k].transpose(0, 2, 1))
-            D4[np.arange(k, n), :, np.arange(n - k), :] += blocks
+            lag_diagonal(D4, k)[...] += blocks
             self.A_bw_G[k:] += blocks @ G
 
     def excitation(self, r) -> np.ndarray:
@@ -225,7 +280,8 @@ class ExplicitMap:
         Returns
         -------
         (…, n + 1, n_axles) ndarray
-            Contact forces, N, positive in compression, with F_0 = 0.
+            Contact forces, N, positive in compression, with F_0 = 0 (the static contact
+            forces for ``start="static"``).
 
         Raises
         ------
@@ -233,7 +289,32 @@ class ExplicitMap:
             If an array ``r`` has the wrong shape.
         """
         F = self.forces_from_rhs(self.excitation(r)) + self.B
-        return np.concatenate([np.zeros(F.shape[:-2] + (1, self.n_axles)), F], axis=-2)
+        F0 = np.broadcast_to(self.initial_forces, F.shape[:-2] + (1, self.n_axles))
+        return np.concatenate([F0, F], axis=-2)
+
+    @property
+    def initial_forces(self) -> np.ndarray:
+        """Contact forces at t_0, (n_axles,) N: zero, or the static ones for ``start="static"``."""
+        if self._start is None:
+            return np.zeros(self.n_axles)
+        return self._start.forces[0]
+
+    def initial_value(self, spec: OutputSpec) -> float:
+        """An output at t_0 (deterministic): 0, or its static value for ``start="static"``.
+
+        Parameters
+        ----------
+        spec : OutputSpec
+            A vehicle or structure output.
+
+        Returns
+        -------
+        float
+            In the output's SI unit.
+        """
+        if self._start is None:
+            return 0.0
+        return float(self._start.value(spec)[0])
 
     def _contact_values(self, r) -> np.ndarray:
         """Windowed irregularity at the contact points at t_1 … t_n, (…, n, n_axles)."""
@@ -265,11 +346,16 @@ class ExplicitMap:
         Raises
         ------
         ValueError
-            For contact forces and wheel unloading, which are F itself and have no rows.
+            For contact forces and wheel unloading, which are F itself and have no rows;
+            with a track, for a structure output the map was not built with (its rows
+            come from the impulse runs of :mod:`vbi.stochastic.track_impulses`).
         """
         if spec.name in self._rows:
             return self._rows[spec.name]
         n, na = self.n_steps, self.n_axles
+        if spec.kind in STRUCTURE_KINDS and self.problem.track is not None:
+            raise ValueError(f"output {spec.name!r}: with a track the explicit map keeps the rows of the "
+                             f"outputs it was built with; build it with outputs=[..., {spec.name!r}]")
         if spec.kind == "vehicle":
             kernel = self._hv[spec.order][:, :, spec.index]  # (lag, source b)
             rows = block_toeplitz(kernel[:, None, :])  # (n, n·n_axles)
@@ -288,7 +374,9 @@ class ExplicitMap:
         return rows
 
     def gravity_part(self, spec: OutputSpec) -> np.ndarray:
-        """The deterministic part of a bridge output due to the axle loads G.
+        """The deterministic part c of an output, ``y = Ã F + c``: the structure's response to
+        the axle loads G (zero start), or with ``start="static"`` the smooth crossing from
+        the static state less ``Ã B`` (so that ``Ã B + c`` is that crossing).
 
         Parameters
         ----------
@@ -298,9 +386,11 @@ class ExplicitMap:
         Returns
         -------
         (n,) ndarray
-            At t_1 … t_n in the output's SI unit; zeros for vehicle outputs.
+            At t_1 … t_n in the output's SI unit; zeros for vehicle outputs from the zero start.
         """
-        if spec.kind != "bridge":
+        if self._start is not None:
+            return self._start.value(spec)[1:] - self.rows(spec) @ self.B.reshape(-1)
+        if spec.kind not in STRUCTURE_KINDS:
             return np.zeros(self.n_steps)
         G = np.broadcast_to(self.problem.vehicle.axle_loads, (self.n_steps, self.n_axles))
         return self.rows(spec) @ G.reshape(-1)
@@ -318,7 +408,7 @@ class ExplicitMap:
         Returns
         -------
         (…, n + 1) ndarray, or (…, n + 1, n_axles) for contact forces and wheel unloading
-            In the output's SI unit; zero at t_0.
+            In the output's SI unit; at t_0 zero, or the static value for ``start="static"``.
 
         Raises
         ------
@@ -335,7 +425,7 @@ class ExplicitMap:
             return -F / self.problem.vehicle.axle_loads
         flat = F[..., 1:, :].reshape(F.shape[:-2] + (self.N,))
         y = flat @ self.rows(spec).T + self.gravity_part(spec)
-        return np.concatenate([np.zeros(y.shape[:-1] + (1,)), y], axis=-1)
+        return np.concatenate([np.full(y.shape[:-1] + (1,), self.initial_value(spec)), y], axis=-1)
 
 
 def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
@@ -345,9 +435,15 @@ def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
     Parameters
     ----------
     problem : Problem
-        A linear problem.
+        A linear problem: with or without a track (with one, the structure's impulse
+        responses at the contact points, :mod:`vbi.stochastic.track_impulses`), from the
+        zero or the static start (``start="static"``: the same map, B and the
+        deterministic parts from the smooth crossing from the static state,
+        :mod:`vbi.stochastic.smooth_run`).
     outputs : iterable of str, optional
         Output names whose rows the map keeps; default :func:`vbi.solvers.default_outputs`.
+        With a track the rows of structure outputs are made while the map is built:
+        name here every structure output the map will be asked for.
     max_memory : float, optional
         Bytes the map may take; default 70 % of the available memory
         (:func:`etdm_memory_estimate`).
@@ -389,6 +485,37 @@ def damped_input_factor(problem: Problem, irregularity, rtol: float, ratio: np.n
     return U.transpose(0, 2, 1).reshape(problem.n_steps * problem.vehicle.n_axles, -1)
 
 
+def causal_product(rows: np.ndarray, Z: np.ndarray, n_axles: int, n_blocks: int = 8) -> np.ndarray:
+    """``rows @ Z`` for causal output rows: row j is zero beyond the forces at t_1 … t_j.
+
+    The rows are split into ``n_blocks`` bands of steps; band [j0, j1) multiplies only the
+    first ``j1 · n_axles`` columns, so about (n_blocks + 1) / (2 n_blocks) of the full
+    product's flops (56 % for 8) are spent; the exact zeros skipped change nothing but the
+    order of the BLAS sums (rounding).
+
+    Parameters
+    ----------
+    rows : (n, n · n_axles) ndarray
+        Ã of one output, zero where the column's step is after the row's.
+    Z : (n · n_axles, q) ndarray
+        Force columns, rows (step, axle).
+    n_axles : int
+        Axles.
+    n_blocks : int
+        Bands of steps.
+
+    Returns
+    -------
+    (n, q) ndarray
+    """
+    n = rows.shape[0]
+    out = np.empty((n, Z.shape[1]))
+    edges = np.linspace(0, n, min(n_blocks, n) + 1).round().astype(int)
+    for j0, j1 in zip(edges[:-1], edges[1:]):
+        out[j0:j1] = rows[j0:j1, : j1 * n_axles] @ Z[: j1 * n_axles]
+    return out
+
+
 def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], mean_profile=None,
                max_memory: float | None = None, rank_rtol: float = 1e-12,
                start: float | None = None) -> Statistics:
@@ -412,6 +539,7 @@ def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], me
     zero = np.zeros(1)
     mean, std, lag = {}, {}, {}
     force_sd = force_lag = None
+    formed = {}
     for spec in emap.specs:
         if spec.kind in ("contact", "unloading"):
             if force_sd is None:
@@ -420,15 +548,18 @@ def dense_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...], me
                 # cov(F(t_{j−1}), F(t_j)); F(t_0) = 0 is deterministic
                 force_lag = np.vstack([np.zeros((1, na)), np.einsum("jaq,jaq->ja", Z3[:-1], Z3[1:])])
             scale = 1.0 if spec.kind == "contact" else -1.0 / problem.vehicle.axle_loads
-            mean[spec.name] = np.vstack([np.zeros((1, na)), EF * scale])
+            mean[spec.name] = np.vstack([emap.initial_forces[None, :] * scale, EF * scale])
             std[spec.name] = np.vstack([np.zeros((1, na)), force_sd * np.abs(scale)])
             lag[spec.name] = np.vstack([np.zeros((1, na)), force_lag * scale**2])
             continue
-        rows = emap.rows(spec)  # Ã of Eqs. 52–53
-        mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
-        Y = rows @ Z
+        same = (spec.kind, spec.order, spec.index, spec.x, spec.quantity)  # aliases: body_bounce is Zc
+        if same not in formed:
+            rows = emap.rows(spec)  # Ã of Eqs. 52–53
+            mu = rows @ EF.reshape(-1) + emap.gravity_part(spec)  # Eqs. 54–55, mean
+            formed[same] = mu, causal_product(rows, Z, na)
+        mu, Y = formed[same]
         sd = np.sqrt(np.einsum("jq,jq->j", Y, Y))  # Eqs. 54–55, variance
-        mean[spec.name] = np.concatenate([zero, mu])
+        mean[spec.name] = np.concatenate([[emap.initial_value(spec)], mu])
         std[spec.name] = np.concatenate([zero, sd])
         lag[spec.name] = np.concatenate([zero, zero, np.einsum("jq,jq->j", Y[:-1], Y[1:])])
     return Statistics(

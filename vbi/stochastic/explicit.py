@@ -89,6 +89,9 @@ def etdm(problem: Problem, irregularity=None, *, outputs: Iterable[str] | None =
         means then equal :func:`vbi.simulate` on ``mean_profile``.
     variant : {"auto", "dense", "marching"}
         The ETDM variant (see the module); ``Statistics.info["method"]`` says which ran.
+        Dense runs with a track (the structure's impulse responses,
+        :mod:`vbi.stochastic.track_impulses`) and from ``start="static"`` too; for those
+        "auto" picks marching, as it did before dense could.
         Before this release ``method=``, still accepted with a DeprecationWarning.
     factor_rtol : float, optional
         Marching and Gaussian: the covariance factor from the spectrum's quadrature
@@ -182,13 +185,11 @@ def etdm(problem: Problem, irregularity=None, *, outputs: Iterable[str] | None =
         return etdm_gaussian(problem, irregularity, specs, mean_profile, options["factor_rtol"], start)
     if problem.moving_loads:  # no dynamics: the deterministic bridge response, std 0
         method = "marching"
-    if problem.start == "static" or problem.track is not None or problem.contact == "rigid":
-        # the explicit map: zero start, no track, contact springs
-        if method == "dense":
-            what = ("with a track" if problem.track is not None else "with contact='rigid'"
-                    if problem.contact == "rigid" else "with start='static'")
-            raise NotImplementedError(f"dense ETDM {what} is not supported yet; use method='marching' "
-                                      f"(or 'auto')")
+    if (problem.start == "static" or problem.track is not None or problem.contact == "rigid") \
+            and method == "auto":
+        # dense runs a track and the static start (the track's impulse responses, the static
+        # start's mean); "auto" keeps marching for them, as before dense could: their results
+        # do not change
         method = "marching"
     if method == "auto":
         method = _auto_method(problem, len(specs), given)

@@ -172,7 +172,8 @@ def _response_squares(problem: Problem, taps: OutputTaps, omega: np.ndarray, chu
     # unit-amplitude pseudo-excitations √1·e^{iΩx}: |ỹ|² is then |H(t, Ω)|², times G later
     source = QuadratureColumns(problem, omega, np.ones(n_frequencies))
     H2 = history_arrays(taps, problem, (n_frequencies,))
-    chunks = [slice(2 * k0, 2 * min(k0 + chunk_size, n_frequencies)) for k0 in range(0, n_frequencies, chunk_size)]
+    chunks = [slice(2 * k0, 2 * min(k0 + chunk_size, n_frequencies))
+              for k0 in range(0, n_frequencies, chunk_size)]
     workers = default_workers() if workers is None else workers
     held = sum(v.nbytes for v in H2.values()) + chunk_memory(problem, 2 * min(chunk_size, n_frequencies),
                                                              len(taps.specs)) * min(workers, len(chunks))
