@@ -270,11 +270,11 @@ def dynamic_check(
         ``deck_acceleration_max_irregular`` and ``deck_acceleration_std_max``. Per train
         (6.4.6.5(3)): ``static_midspan_moment`` and ``static_midspan_deflection`` (exact
         static maxima), ``design_factor`` = 1 + max φ′dyn + φ″/2 (φ″ for standard
-        maintenance) and ``design_moment_ratio`` = design_factor × static moment / (Φ α
-        LM71 moment). Attributes: limits, damping, modes and cut-off, Φ, φ″, the LM71
-        effects, the governing train and speed, ``design_effect_governing`` ("LM71" or the
-        train whose dynamic effect exceeds Φ × α × LM71), and ``*_check`` = "pass" /
-        "fail".
+        maintenance; φ′dyn that of the deflection, applied to the moment) and
+        ``design_moment_ratio`` = design_factor × static moment / (Φ α LM71 moment).
+        Attributes: limits, damping, modes and cut-off, Φ, φ″, the LM71 effects, the
+        governing train and speed, ``design_effect_governing`` ("LM71" or the train whose
+        dynamic effect exceeds Φ × α × LM71), and ``*_check`` = "pass" / "fail".
 
     Raises
     ------
@@ -504,8 +504,12 @@ def dynamic_check(
     L_phi = determinant_length("simply_supported", span=L)
     Phi = phi(L_phi, maintenance)
     # 6.4.6.5(3): (1 + φ′dyn + φ″/2) × the train's static effect against Φ × α × LM71
+    # (φ″ in place of φ″/2 for standard maintenance). φ′dyn is the enhancement of the
+    # deflection at its governing point (moving forces, with Δζ), applied to the moment as
+    # is usual practice; 6.4.6.5(3) defines it per load effect.
     phi_pp = phi_irregularity(L_phi, float(f_closed[0]), v_max)
     irregularity_part = phi_pp / 2 if maintenance == "careful" else phi_pp
+    allowance = "phi''/2" if maintenance == "careful" else "phi''"
     static = [static_midspan_effects(t, L, bridge.EI) for _, t in items]
     factor = 1.0 + np.nanmax(data["phi_dyn"][1], axis=1) + irregularity_part
     ratio = factor * np.array([s.moment for s in static]) / (Phi * lm71.moment)
@@ -522,7 +526,7 @@ def dynamic_check(
     data["design_factor"] = (
         ("train",),
         factor,
-        {"units": "1", "long_name": "1 + max phi'dyn + phi''/2 (EN 1991-2 6.4.6.5(3))"},
+        {"units": "1", "long_name": f"1 + max phi'dyn + {allowance} (EN 1991-2 6.4.6.5(3))"},
     )
     data["design_moment_ratio"] = (
         ("train",),
@@ -568,6 +572,7 @@ def dynamic_check(
         "phi_dyn_max": phi_max,
         "phi_dyn_check": "pass" if 1.0 + phi_max <= Phi else "fail",
         "phi_irregularity": phi_pp,
+        "irregularity_allowance": allowance,
         "lm71_alpha": float(alpha),
         "lm71_midspan_moment": lm71.moment,
         "lm71_midspan_deflection": lm71.deflection,
@@ -645,8 +650,9 @@ def check_summary(ds) -> str:
         f"max φ′dyn = {at['phi_dyn_max']:.3f}: {at['phi_dyn_check'].upper()}"
     )
     if "design_moment_ratio_max" in at:
+        allowance = at["irregularity_allowance"].replace("phi''", "φ″")
         rows.append(
-            f"6.4.6.5(3): φ″ = {at['phi_irregularity']:.4f}; largest (1 + φ′dyn + φ″/2) M_train / "
+            f"6.4.6.5(3): φ″ = {at['phi_irregularity']:.4f}; largest (1 + φ′dyn + {allowance}) M_train / "
             f"(Φ α M_LM71) = {at['design_moment_ratio_max']:.3f} (α = {at['lm71_alpha']:g}, "
             f"M_LM71 = {at['lm71_midspan_moment'] / 1e6:.3f} MN·m): the design moment comes from "
             + ("Φ × α × LM71" if at["design_effect_governing"] == "LM71"

@@ -17,15 +17,15 @@ Euler–Bernoulli influence lines at mid-span: for a unit load at ``x ≤ L/2``
     deflection ``w(L/2) = x (3L² − 4x²) / (48 EI)``,   bending moment ``M(L/2) = x / 2``,
 
 symmetric about mid-span. :func:`lm71_midspan_effects` places LM71 where it gives the
-largest mid-span effect (its four axles centred on mid-span: both influence lines peak
-there and are concave, and the distributed load covers the rest of the span);
-:func:`static_midspan_effects` moves a train across the span on a fine grid.
+largest mid-span effect (each effect's own worst position of the axle group, the
+distributed load covering the rest of the span); :func:`static_midspan_effects` moves a
+train across the span.
 
 Examples
 --------
 >>> e = lm71_midspan_effects(20.0, 1.0e11)
 >>> round(e.moment / 1e6, 4), round(e.deflection * 1e3, 4)  # MN·m, mm
-(6.0496, 2.4462)
+(6.0752, 2.4462)
 >>> round(phi_irregularity(20.0, 4.5, 350 / 3.6), 4)
 0.0332
 """
@@ -94,10 +94,12 @@ def _span_and_stiffness(span, EI) -> tuple[float, float]:
 def lm71_midspan_effects(span: float, EI: float, alpha: float = 1.0) -> MidspanEffects:
     """Static mid-span effects of ``α × LM71`` on a simply supported span (6.3.2).
 
-    The four axles are centred on mid-span (at ``L/2 ± 0.8`` and ``± 2.4`` m, those on
-    the span) and 80 kN/m covers the span beyond ``L/2 ± 3.2`` m: the most unfavourable
-    position for both influence lines, which are symmetric, peak at mid-span and are
-    concave. The distributed part integrates the influence lines in closed form.
+    LM71 is placed where each effect is largest: its four axles (those on the span) and
+    80 kN/m on the span beyond 0.8 m from the outer axles, the group at every position
+    (the worst one is not the centred group: the moment's has an axle at mid-span, the
+    distributed load then reaching 0.8 m closer to the peak). The distributed part
+    integrates the influence lines in closed form; the maximum over the group's position
+    is exact (piecewise polynomials, :func:`_lm71_maxima`).
 
     Parameters
     ----------
@@ -126,19 +128,86 @@ def lm71_midspan_effects(span: float, EI: float, alpha: float = 1.0) -> MidspanE
             f"alpha must be a classification factor of EN 1991-2 6.3.2(3), one of "
             f"{CLASSIFICATION_FACTORS}, got {alpha!r}"
         )
+    w, m = _lm71_maxima(L, EI)
+    return MidspanEffects(deflection=float(alpha * w), moment=float(alpha * m))
+
+
+#: The LM71 axles' offsets from the centre of their group, and the half-width of the
+#: group's window free of the distributed load (0.8 m beyond the outer axles), m.
+_AXLE_OFFSETS = LM71_AXLE_SPACING * np.array([-1.5, -0.5, 0.5, 1.5])
+_WINDOW = 2 * LM71_AXLE_SPACING
+
+
+def _influence_integral(a: float, b: float, L: float, EI: float) -> tuple[float, float]:
+    """∫ₐᵇ of the mid-span deflection (m²/N) and moment (m²) influence lines, 0 ≤ a ≤ b ≤ L.
+
+    On the left half, with s the distance to the support, the antiderivatives are
+    ``(3L² s²/2 − s⁴)/(48 EI)`` and ``s²/4``; the right half by symmetry.
+    """
     c = L / 2
-    axles = c + LM71_AXLE_SPACING * np.array([-1.5, -0.5, 0.5, 1.5])
-    w_p, m_p = _influence(axles, L, EI)
-    # 80 kN/m on 0 ≤ s ≤ a on both halves, a = L/2 − 3.2 m (s the distance to a support):
-    # ∫₀ᵃ s (3L² − 4s²) ds / (48 EI) = (3L² a²/2 − a⁴) / (48 EI), ∫₀ᵃ s/2 ds = a²/4
-    a = max(c - 2 * LM71_AXLE_SPACING, 0.0)
-    w_q = 2 * (1.5 * L**2 * a**2 - a**4) / (48 * EI)
-    m_q = 2 * a**2 / 4
-    q = LM71_DISTRIBUTED_LOAD
-    return MidspanEffects(
-        deflection=float(alpha * (LM71_AXLE_LOAD * w_p.sum() + q * w_q)),
-        moment=float(alpha * (LM71_AXLE_LOAD * m_p.sum() + q * m_q)),
-    )
+
+    def left(s):  # ∫₀ˢ on the left half
+        return (1.5 * L**2 * s**2 - s**4) / (48 * EI), s**2 / 4
+
+    w = m = 0.0
+    if a < c:  # the part on the left half
+        (w1, m1), (w0, m0) = left(min(b, c)), left(a)
+        w, m = w1 - w0, m1 - m0
+    if b > c:  # the part on the right half, s = L − x
+        (w1, m1), (w0, m0) = left(L - max(a, c)), left(L - b)
+        w, m = w + w1 - w0, m + m1 - m0
+    return w, m
+
+
+def _lm71_at(shift: float, L: float, EI: float) -> tuple[float, float]:
+    """Mid-span deflection (m) and moment (N·m) of LM71 with its axle group centred at
+    ``L/2 + shift``: the four axles (those on the span) and 80 kN/m on the span outside
+    the group's window."""
+    centre = L / 2 + shift
+    w_p, m_p = _influence(centre + _AXLE_OFFSETS, L, EI)
+    w = LM71_AXLE_LOAD * float(w_p.sum())
+    m = LM71_AXLE_LOAD * float(m_p.sum())
+    for a, b in ((0.0, centre - _WINDOW), (centre + _WINDOW, L)):
+        a, b = max(a, 0.0), min(b, L)
+        if b > a:
+            wq, mq = _influence_integral(a, b, L, EI)
+            w += LM71_DISTRIBUTED_LOAD * wq
+            m += LM71_DISTRIBUTED_LOAD * mq
+    return w, m
+
+
+def _lm71_maxima(L: float, EI: float) -> tuple[float, float]:
+    """The largest mid-span deflection and moment of LM71 over every position of its axles.
+
+    Centring the axles is not the worst place: the distributed load stops 0.8 m beyond
+    the outer axles, so shifting the group uncovers part of the peak of the influence
+    lines to the distributed load, while (for the moment) the axles' share stays the same
+    until one passes mid-span. By symmetry shifts ``δ ≥ 0`` suffice, up to the window
+    leaving the span. Between the shifts where an axle or a window edge crosses a
+    support or mid-span both effects are polynomials of degree ≤ 4 in δ (cubic influence
+    line, integrated once): on each such piece the polynomial is fitted exactly at 9
+    Chebyshev points and its stationary points are evaluated with the ends — the exact
+    maxima, to rounding.
+    """
+    c = L / 2
+    features = np.concatenate([_AXLE_OFFSETS, [-_WINDOW, _WINDOW]])
+    kinks = {x - c - f for x in (0.0, c, L) for f in features}
+    hi = c + _WINDOW
+    cuts = np.unique(np.clip(np.array(sorted(kinks | {0.0, hi})), 0.0, hi))
+    candidates = set(cuts.tolist())
+    k = np.arange(9)
+    for lo, up in zip(cuts[:-1], cuts[1:]):
+        if up - lo < 1e-12:
+            continue
+        nodes = lo + (up - lo) * (1 - np.cos(np.pi * (k + 0.5) / 9)) / 2
+        for which in (0, 1):
+            values = [_lm71_at(d, L, EI)[which] for d in nodes]
+            poly = np.polynomial.Polynomial.fit(nodes, values, 4)
+            for r in poly.deriv().roots():
+                if abs(r.imag) < 1e-9 and lo < r.real < up:
+                    candidates.add(float(r.real))
+    effects = np.array([_lm71_at(d, L, EI) for d in sorted(candidates)])
+    return float(effects[:, 0].max()), float(effects[:, 1].max())
 
 
 def static_midspan_effects(train, span: float, EI: float, step: float = 0.01) -> MidspanEffects:
@@ -154,8 +223,10 @@ def static_midspan_effects(train, span: float, EI: float, step: float = 0.01) ->
         Bending stiffness, N·m² (> 0).
     step : float
         Front-axle positions ``step`` apart (m, > 0) from the front axle's arrival to the
-        last axle's exit; the maximum is refined to the exact one of the nearest axle
-        placement (an axle at mid-span, where the piecewise-smooth effects peak).
+        last axle's exit, and every placement with an axle at mid-span. The moment's
+        maximum is exact (the moment is piecewise linear in the train's position, its
+        peaks with an axle at mid-span); the deflection's is that of the grid, whose
+        relative error is of order ``(step / L)²`` (its peak need not have an axle there).
 
     Returns
     -------
