@@ -34,6 +34,19 @@ def alpha_one():
                                        outputs=OUTS)
 
 
+def test_a_generator_gives_every_run_the_same_samples():
+    """rng= as a Generator: the three Monte Carlo runs still share their N samples (one root
+    drawn once), as with an int."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vbi.ResolutionWarning)
+        lin, nl = studies.nonlinear_pair("simplified", vbi.BoucWen(alpha=1.0), dt=0.05)
+        s = studies.compare_methods(lin, nl, vbi.Irregularity(omega_max=3.0), n_samples=6,
+                                    rng=np.random.default_rng(3), outputs=OUTS)
+    for name in OUTS:
+        assert rel(s["brute-force MCS"].std[name][1:], s["linear MCS"].std[name][1:]) < 1e-10, name
+        assert rel(s["dimension-reduced MCS"].std[name][1:], s["brute-force MCS"].std[name][1:]) < 1e-8, name
+
+
 def test_with_alpha_one_every_nonlinear_method_is_its_linear_counterpart(alpha_one):
     s = alpha_one
     assert list(s) == list(studies.METHOD_LABELS)

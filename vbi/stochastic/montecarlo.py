@@ -34,7 +34,7 @@ from ..track.spectra import band_max
 from .covariance import path_length
 from .statistics import Statistics
 
-__all__ = ["monte_carlo", "monte_carlo_batch", "combine_batches", "BatchSums", "batch_seeds",
+__all__ = ["monte_carlo", "monte_carlo_batch", "combine_batches", "BatchSums", "batch_seeds", "seed_root",
            "draw_samples", "batch_irregularity", "batch_sums"]
 
 
@@ -111,23 +111,46 @@ class BatchSums:
     samples: dict | None = field(default=None, repr=False)
 
 
+def seed_root(rng) -> np.random.SeedSequence:
+    """The root :class:`numpy.random.SeedSequence` of a seed given as ``rng=``.
+
+    Parameters
+    ----------
+    rng : int, sequence of int, numpy.random.SeedSequence, numpy.random.Generator or None
+        An int (or sequence of ints) seeds the root; a SeedSequence is copied (not
+        modified, so the same one gives the same root again); a Generator is advanced once
+        to draw a root; None takes fresh entropy (the root's ``entropy`` repeats the run).
+
+    Returns
+    -------
+    numpy.random.SeedSequence
+        A new root. Studies that must give several runs the same samples pass it to each.
+
+    Raises
+    ------
+    ValueError
+        ``rng`` is none of these.
+    """
+    if isinstance(rng, np.random.SeedSequence):
+        return np.random.SeedSequence(rng.entropy, spawn_key=rng.spawn_key, pool_size=rng.pool_size)
+    if isinstance(rng, np.random.Generator):
+        return np.random.SeedSequence([int(v) for v in rng.integers(0, 2**63, size=4)])
+    try:
+        return np.random.SeedSequence(rng)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"rng (seed) must be a non-negative integer, a numpy SeedSequence or Generator, "
+                         f"or None, got {rng!r}") from exc
+
+
 def batch_seeds(seed, n_batches: int) -> tuple[list[np.random.SeedSequence], object]:
-    """The batches' seed sequences ``SeedSequence(seed).spawn(n_batches)`` and the root entropy.
+    """The batches' seed sequences ``seed_root(seed).spawn(n_batches)`` and the root entropy.
 
     ``seed`` is an int (or sequence of ints), a :class:`numpy.random.SeedSequence` (used
     as the root, not modified), a :class:`numpy.random.Generator` (advanced once to draw a
-    root) or None (fresh entropy, returned so the run can be repeated).
+    root) or None (fresh entropy, returned so the run can be repeated); see
+    :func:`seed_root`.
     """
-    if isinstance(seed, np.random.SeedSequence):
-        root = np.random.SeedSequence(seed.entropy, spawn_key=seed.spawn_key, pool_size=seed.pool_size)
-    elif isinstance(seed, np.random.Generator):
-        root = np.random.SeedSequence([int(v) for v in seed.integers(0, 2**63, size=4)])
-    else:
-        try:
-            root = np.random.SeedSequence(seed)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"rng (seed) must be a non-negative integer, a numpy SeedSequence or Generator, "
-                             f"or None, got {seed!r}") from exc
+    root = seed_root(seed)
     return root.spawn(n_batches), root.entropy
 
 

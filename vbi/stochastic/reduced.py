@@ -334,7 +334,7 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, *, n_samples: int =
     built = time.perf_counter() - start
     names = [s.name for s in reduced.specs]
     sizes = [min(batch_size, n_samples - i) for i in range(0, n_samples, batch_size)]
-    seeds, _ = batch_seeds(rng, len(sizes))
+    seeds, entropy = batch_seeds(rng, len(sizes))
     # consecutive batches in one pass; each keeps its seed, samples and sums
     pass_size = max(batch_size, reduced.samples_per_pass())
     batches, max_iters, b = [], 0, 0
@@ -369,7 +369,8 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, *, n_samples: int =
     return Statistics(
         problem=problem, t=problem.t, mean=mean, std=std, method="reduced_monte_carlo", n_samples=n_samples,
         elapsed=time.perf_counter() - start,
-        info={"seed": rng, "batch_size": batch_size, "pseudo_forces_per_step": reduced.m,
+        info={"seed": rng if isinstance(rng, (int, np.integer)) else None, "seed_entropy": entropy,
+              "batch_size": batch_size, "pseudo_forces_per_step": reduced.m,
               "newton_tol": tol, "max_newton_iterations": max_iters, "build_time": built},
         samples=None if not keep_samples else {k: np.concatenate([b.samples[k] for b in batches])
                                                for k in names},

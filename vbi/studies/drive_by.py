@@ -31,7 +31,7 @@ from .._validation import choice, integer_at_least, positive
 from ..bridges import Beam, StiffnessLoss
 from ..solvers.problem import Problem
 from ..stochastic.explicit import etdm
-from ..stochastic.montecarlo import monte_carlo
+from ..stochastic.montecarlo import monte_carlo, seed_root
 from ..track.standard import ISO8608
 from ..vehicles.road import half_car, two_axle_truck, tyre_stiffness
 
@@ -127,6 +127,7 @@ def drive_by_study(vehicle: str = "two_axle_truck", speed: float = 2.0, roughnes
                 for k, b in bridges.items()}
     outs = [DRIVE_BY_OUTPUT]
     stats = {k: etdm(p, spectrum, outputs=outs) for k, p in problems.items()}
+    rng = seed_root(rng)  # one root for every run: the same samples, a Generator advanced once
     mc = {k: monte_carlo(p, spectrum, n_samples=n_samples, rng=rng, solver="direct", outputs=outs,
                          keep_samples=True, progress=False) for k, p in problems.items()}
     p = problems["intact"]

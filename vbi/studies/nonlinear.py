@@ -28,7 +28,7 @@ from ..elements.bouc_wen import BoucWen
 from ..solvers.coupled import simulate
 from ..solvers.problem import Problem, paper_problem
 from ..stochastic.explicit import etdm
-from ..stochastic.montecarlo import draw_samples, monte_carlo
+from ..stochastic.montecarlo import draw_samples, monte_carlo, seed_root
 from ..stochastic.reduced import reduced_monte_carlo
 from ..stochastic.statistics import Statistics
 from ..track.registry import as_spectrum
@@ -129,6 +129,7 @@ def compare_methods(linear: Problem, nonlinear: Problem, spectrum=None, n_sample
     batch_size = integer_at_least("batch_size", batch_size, 1)
     spectrum = as_spectrum(spectrum)
     outputs = list(outputs)
+    rng = seed_root(rng)  # one root for every run: the same samples, a Generator advanced once
     mc = dict(n_samples=n_samples, rng=rng, outputs=outputs, batch_size=batch_size)
     return {
         "linear ETDM": etdm(linear, spectrum, outputs=outputs),
@@ -317,8 +318,8 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
     spectrum : vbi spectrum or spectrum name, optional
         Default Eq. 56 (Ω_max = 10 rad/m).
     n_samples : int >= 2
-    rng : int or numpy.random.SeedSequence
-        Seed of the samples, the same at every speed.
+    rng : int, numpy.random.SeedSequence or numpy.random.Generator
+        Seed of the samples, the same at every speed (a Generator is advanced once).
     approach, taper : float >= 0
         m.
     margin : float in (0, 1]
@@ -354,6 +355,7 @@ def contact_loss_study(speeds: Sequence[float], model: str = "conventional", spe
     dts, lost, lin_lost = np.empty(k), np.zeros(k, dtype=int), np.zeros(k, dtype=int)
     gaussian, t_mc, t_etdm = np.empty(k), np.empty(k), np.empty(k)
     poisson, bound = np.empty(k), np.empty(k)
+    rng = seed_root(rng)  # one root for every speed: the same samples, a Generator advanced once
     for i, v in enumerate(speeds):
         p = paper_problem(model, speed=float(v), dt=resolving_dt(float(v), band_max(spectrum), margin),
                           approach=approach, taper=taper)
