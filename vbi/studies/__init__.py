@@ -20,6 +20,14 @@ from .paper import compare_models, mc_convergence, speed_sweep, table1_rows
 from .resonance import EN1990_DECK_ACCELERATION_LIMITS, first_frequency, resonance_speeds
 from .spectra import SPECTRUM_OUTPUTS, spectrum_comparison
 from .sweeps import load_sweep, point_key, save_sweep, sweep
+from .track import (
+    DeckEndComparison,
+    ReceptanceStudy,
+    TrackComparison,
+    deck_end_comparison,
+    receptance_study,
+    track_comparison,
+)
 
 __all__ = ["compare_models", "speed_sweep", "mc_convergence", "table1_rows",
            "time_step_study", "unloading_study", "resolving_dt", "spectrum_comparison", "SPECTRUM_OUTPUTS",
@@ -28,4 +36,6 @@ __all__ = ["compare_models", "speed_sweep", "mc_convergence", "table1_rows",
            "explorer_update", "draw_explorer", "ExplorerView",
            "nonlinear_pair", "compare_methods", "std_errors", "format_std_errors", "contact_loss_study",
            "ContactLossStudy", "COMPARISON_OUTPUTS", "METHOD_LABELS",
-           "drive_by_study", "DriveByStudy", "DRIVE_BY_OUTPUT", "deck_end_study", "DeckEndStudy"]
+           "drive_by_study", "DriveByStudy", "DRIVE_BY_OUTPUT", "deck_end_study", "DeckEndStudy",
+           "receptance_study", "ReceptanceStudy", "track_comparison", "TrackComparison",
+           "deck_end_comparison", "DeckEndComparison"]

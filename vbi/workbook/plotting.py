@@ -26,6 +26,7 @@ __all__ = [
     "plot_time_step_study", "plot_unloading", "plot_spectra", "plot_profiles",
     "plot_peak_vs_speed", "plot_deck_end",
     "METHOD_STYLE", "plot_hysteresis", "plot_method_std", "plot_contact_loss", "plot_drive_by",
+    "TRACK_STYLE", "plot_receptance", "plot_track_comparison", "plot_deck_end_comparison",
 ]
 
 
@@ -646,3 +647,144 @@ def plot_drive_by(study, axes=None):
     bx.set_ylabel("amplitude over the span (m/s²)")
     bx.legend(fontsize=7.5)
     return axes
+
+
+#: line styles of the two cases of the track comparison (:data:`vbi.studies.track.CASES`)
+TRACK_STYLE = {"without track": dict(color="#222222", lw=1.2),
+               "with track": dict(color="#d1495b", lw=1.2)}
+
+
+def plot_receptance(study, ax=None):
+    """Point receptance magnitude of each track (:func:`vbi.studies.track.receptance_study`)
+    against frequency, on the embankment and on a rigid deck, above a sleeper (solid) and at
+    mid-bay (dashed), with each track's pinned–pinned frequency marked.
+
+    Parameters
+    ----------
+    study : vbi.studies.track.ReceptanceStudy
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    Axes
+    """
+    ax = _axes(ax, figsize=(8.2, 4.6))
+    colors = itertools.cycle(["#1f5f8b", "#d1495b", "#2e933c", "#edae49"])
+    f = study.frequency
+    labels = list(study.pinned_pinned_frequency)
+    drawn = []  # (curve, line): a curve equal to one drawn already only adds to its label
+    for label in labels:
+        for on in ("ground", "deck"):
+            color = None
+            for at, ls in (("sleeper", "-"), ("midspan", "--")):
+                curve = np.abs(study.receptance[label, on, at])
+                where = f"on {'the embankment' if on == 'ground' else 'a rigid deck'}, " \
+                        f"{'above a sleeper' if at == 'sleeper' else 'mid-bay'}"
+                same = [line for c, line in drawn if np.allclose(c, curve, rtol=1e-9, atol=0)]
+                if same:
+                    same[0].set_label(same[0].get_label().replace(",", f" = {label},", 1))
+                    continue
+                color = color or next(colors)
+                (line,) = ax.loglog(f, curve, color=color, ls=ls, lw=1.1, label=f"{label}, {where}")
+                drawn.append((curve, line))
+    for label in labels:
+        fpp = study.pinned_pinned_frequency[label]
+        ax.axvline(fpp, color="0.35", lw=0.8, ls=":")
+    fpp = study.pinned_pinned_frequency[labels[0]]
+    ax.text(fpp, 0.97, f" pinned–pinned {fpp:.0f} Hz", transform=ax.get_xaxis_transform(), fontsize=8,
+            va="top", ha="left")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("point receptance abs(u/F) (m/N)")
+    ax.legend(fontsize=7, loc="lower left")
+    return ax
+
+
+def plot_track_comparison(comparison, axes=None, title: str | None = None):
+    """The crossing with and without a track (:func:`vbi.studies.track.track_comparison`)
+    in three panels against the front axle's position: the deck acceleration (mean and
+    mean ± k std), the std of the leading axle's contact force, and the wheel unloading
+    (mean and mean + k std, worst axle).
+
+    Parameters
+    ----------
+    comparison : vbi.studies.track.TrackComparison
+    axes : three matplotlib Axes, optional
+    title : str, optional
+        Title of the first panel.
+
+    Returns
+    -------
+    three Axes
+    """
+    from ..studies.track import CASES
+
+    if axes is None:
+        _, axes = plt.subplots(3, 1, figsize=(8.2, 8.4), layout="constrained", sharex=True)
+    ax, bx, cx = axes
+    k = comparison.k_sigma
+    acc = comparison.acceleration_output
+    for case in CASES:
+        s, st = comparison.stats[case], TRACK_STYLE[case]
+        x = comparison.position(case)[:, 0]
+        mu, sd = s.mean[acc], s.std[acc]
+        ax.plot(x, mu, label=f"mean, {case}", **st)
+        ax.fill_between(x, mu - k * sd, mu + k * sd, color=st["color"], alpha=0.18, lw=0,
+                        label=f"mean ± {k:g} std, {case}")
+        bx.plot(x, s.std["contact_force"][:, 0] / 1e3, label=case, **st)
+        u_mean = s.mean["wheel_unloading"].max(axis=1)
+        u_up = (s.mean["wheel_unloading"] + k * s.std["wheel_unloading"]).max(axis=1)
+        cx.plot(x, u_up, label=f"mean + {k:g} std, {case}", **st)
+        cx.plot(x, u_mean, ls=":", color=st["color"], lw=0.9, label=f"mean, {case}")
+    L = comparison.problems[CASES[0]].bridge.length
+    for axis in axes:
+        for edge in (0.0, L):
+            axis.axvline(edge, color="0.45", lw=0.6, ls=":")
+    ax.set_ylabel(f"deck acceleration,\n{comparison.deck_output.replace('_', ' ')} (m/s²)")
+    bx.set_ylabel("std of the leading axle's\ncontact force (kN)")
+    cx.set_ylabel("wheel unloading −F/G\n(worst axle)")
+    cx.set_xlabel("front-axle position (m from the bridge entrance)")
+    for axis in axes:
+        axis.legend(fontsize=7, loc="upper left", ncol=2)
+    if title:
+        ax.set_title(title, fontsize=10)
+    return axes
+
+
+def plot_deck_end_comparison(comparison, axle: int = 0, ax=None, window: tuple[float, float] = (-3.0, 4.0)):
+    """Mean wheel unloading of one axle around the bridge end with and without a
+    continuous rail (:func:`vbi.studies.track.deck_end_comparison`), the estimate of the
+    step onto rigid ground marked.
+
+    Parameters
+    ----------
+    comparison : vbi.studies.track.DeckEndComparison
+    axle : int
+        0 leads.
+    ax : matplotlib Axes, optional
+    window : (float, float)
+        m relative to the bridge end shown.
+
+    Returns
+    -------
+    Axes
+    """
+    from ..studies.track import CASES
+
+    ax = _axes(ax, figsize=(8.2, 4.0))
+    for case in CASES:
+        st = comparison.studies[case]
+        d, u = st.distance[:, axle], st.unloading[:, axle]
+        inside = (d >= window[0]) & (d <= window[1])
+        ax.plot(d[inside], u[inside], label=f"{case}" + (" (continuous rail)" if case == "with track" else
+                                                         " (wheel on the deck, then rigid ground)"),
+                **TRACK_STYLE[case])
+    base = comparison.studies[CASES[0]]
+    ax.plot([base.estimate_distance[axle]], [base.estimate[axle]], "o", mfc="none", color="0.3",
+            label="estimate of the step onto rigid ground, v θ √(k m_w)/G")
+    ax.axvline(0.0, color="0.3", lw=0.8, ls=":")
+    ax.text(-0.05, 0.03, "bridge end", transform=ax.get_xaxis_transform(), fontsize=8, va="bottom",
+            ha="right")
+    ax.set_xlabel(f"distance of axle {axle + 1} past the bridge end (m)")
+    ax.set_ylabel("mean wheel unloading −F/G")
+    ax.legend(fontsize=8)
+    return ax
