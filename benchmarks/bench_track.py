@@ -14,12 +14,20 @@ Measured, each in a fresh interpreter (``--case``) so that its peak resident mem
   Schur Cholesky factors of K̂);
 * one crossing by ``vbi.simulate(..., solver="direct")`` (a sample of the spectrum,
   evaluated along the axle tracks beforehand, as Monte Carlo does, and not timed);
-* Monte Carlo, N samples in one batch (``vbi.monte_carlo(..., solver="direct")``).
+* Monte Carlo, N samples in one batch (``vbi.monte_carlo(..., solver="direct")``);
+* marching ETDM (``vbi.etdm(..., variant="marching", compression_rtol=1e-4)``, 2 threads),
+  with and without the track. With a track every column of the covariance factor marches
+  the whole structure (thousands of track DOFs), so the time grows as
+  n_steps × columns × structure DOFs. Measured on reduced trains (1 and 2 cars over one
+  and over five spans); the 8-car cases are **extrapolated** from the 2-car case of the
+  same bridge by that law (their steps, columns and DOFs computed, not marched), unless
+  ``--measure-8`` marches them too. The compressed factor's error is measured on the
+  1-car, 1-span case against the full factor (max abs Δstd over the peak std).
 
 Printed: the structure's size (DOFs: track, modes), the time per step, and the slowdown
 against the crossing without a track. Nothing is asserted.
 
-Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE]
+Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE] [--measure-8]
 """
 
 from __future__ import annotations
@@ -29,6 +37,9 @@ import subprocess
 import sys
 
 import _benchutil as bu
+
+#: compression_rtol of marching ETDM (as in bench_scale.py)
+COMPRESSION = 1e-4
 
 
 def build(n_cars: int, n_spans: int, track: bool):
@@ -48,7 +59,12 @@ def build(n_cars: int, n_spans: int, track: bool):
 
 
 def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
-    """One analysis in this process; prints a JSON line (times, peak memory, sizes)."""
+    """One analysis in this process; prints a JSON line (times, peak memory, sizes).
+
+    ``kind``: "simulate", "monte_carlo", "etdm" (compressed factor), "etdm_full" (the
+    full quadrature factor, its std saved for the comparison) or "size" (the sizes of a
+    marching ETDM, steps, columns and DOFs, without marching).
+    """
     import resource
     import time
     import warnings
@@ -59,25 +75,40 @@ def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
     t0 = time.perf_counter()
     problem, spectrum, outputs = build(n_cars, n_spans, track)
     structure = problem.track_structure
-    sizes = {}
+    sizes = {"n_track": 0, "n_modes": problem.n_modes}
     if structure is not None:
         _ = structure.integrator  # the factorisation
         sizes = {"n_track": structure.n_track, "n_modes": structure.n_modes}
     t_build = time.perf_counter() - t0
+    if kind == "size":
+        from vbi.stochastic.covariance import covariance_columns
+
+        _, info = covariance_columns(problem, spectrum, 1e-8, COMPRESSION)
+        out = {"build": t_build, "n_steps": problem.n_steps, "columns": info["factor_columns"],
+               "n_axles": problem.vehicle.n_axles, **sizes}
+        print(json.dumps(out))
+        return out
     if kind == "simulate":  # the sample along the axle tracks (chirp-z), not timed
         from vbi.stochastic.montecarlo import batch_irregularity, batch_seeds
 
         r, _ = batch_irregularity(problem, spectrum, batch_seeds(0, 1)[0][0], 1)
     t0 = time.perf_counter()
+    columns = 0
     if kind == "simulate":
         vbi.simulate(problem, r[0], solver="direct", outputs=outputs)
+    elif kind in ("etdm", "etdm_full"):
+        stats = vbi.etdm(problem, spectrum, outputs=outputs, variant="marching",
+                         compression_rtol=COMPRESSION if kind == "etdm" else None)
+        columns = stats.info["factor_columns"]
     else:
         vbi.monte_carlo(problem, spectrum, n_samples=n, seed=0, solver="direct", outputs=outputs,
                         batch_size=n, progress=False)
     elapsed = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     out = {"build": t_build, "elapsed": elapsed, "peak": peak, "n_steps": problem.n_steps,
-           "n_axles": problem.vehicle.n_axles, **sizes}
+           "n_axles": problem.vehicle.n_axles, "columns": columns, **sizes}
+    if kind in ("etdm", "etdm_full"):
+        out["std"] = {k: v.ravel().tolist() for k, v in stats.std.items()}
     print(json.dumps(out))
     return out
 
@@ -91,6 +122,8 @@ def fresh(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
 def main() -> None:
     p = bu.parser(__doc__.splitlines()[0])
     p.add_argument("--case", nargs=5, help=argparse_help())
+    p.add_argument("--measure-8", action="store_true",
+                   help="also march the 8-car cases by ETDM with the track (long: tens of minutes)")
     args = p.parse_args()
     if args.case:
         kind, n_cars, n_spans, track, n = args.case
@@ -102,7 +135,7 @@ def main() -> None:
     cases = [(1, 1), (8, 1)] + ([] if args.quick else [(8, 5)])
     rows = []
     for n_cars, n_spans in cases:
-        for kind, n in (("simulate", 1), ("monte_carlo", n_mc)):
+        for kind, n in (("simulate", 1), ("monte_carlo", n_mc if n_spans == 1 else 20)):
             res = {track: fresh(kind, n_cars, n_spans, track, n) for track in (False, True)}
             with_track, without = res[True], res[False]
             label = f"{n_cars} car{'s' if n_cars > 1 else ''}, {n_spans} × 32 m"
@@ -118,7 +151,50 @@ def main() -> None:
     report.table(["case", "analysis", "steps", "DOFs (track + modes)", "build", "no track", "track",
                   "per step", "slowdown", "peak mem, no track", "peak mem, track"], rows)
     report.line(f"load(1 min) at the end = {bu.load_average():.2f}")
+    etdm_table(report, args)
     report.write(args.out)
+
+
+def etdm_table(report, args) -> None:
+    """Marching ETDM with the track: measured on reduced trains, extrapolated to 8 cars."""
+    import numpy as np
+
+    rows, per_unit, measured = [], {}, {}
+    spans = (1,) if args.quick else (1, 5)
+    full = fresh("etdm_full", 1, 1, True, 0)
+    for n_spans in spans:
+        for n_cars in (1, 2, 8):
+            label = f"{n_cars} car{'s' if n_cars > 1 else ''}, {n_spans} × 32 m"
+            if n_cars == 8 and not args.measure_8:
+                size = fresh("size", n_cars, n_spans, True, 0)
+                dofs = size["n_track"] + size["n_modes"]
+                work = size["n_steps"] * size["columns"] * dofs
+                predicted = per_unit[n_spans] * work
+                rows.append([label, size["n_steps"], size["columns"],
+                             f"{size['n_track']} + {size['n_modes']}",
+                             "—", f"≈ {bu.fmt_s(predicted)} (extrapolated)", "—", "not measured",
+                             f"{per_unit[n_spans] * 1e9:.3g} (of the 2-car case)"])
+                continue
+            base = fresh("etdm", n_cars, n_spans, False, 0)
+            res = measured[n_cars, n_spans] = fresh("etdm", n_cars, n_spans, True, 0)
+            dofs = res["n_track"] + res["n_modes"]
+            unit = res["elapsed"] / (res["n_steps"] * res["columns"] * dofs)
+            if n_cars == 2:
+                per_unit[n_spans] = unit
+            rows.append([label, res["n_steps"], res["columns"], f"{res['n_track']} + {res['n_modes']}",
+                         bu.fmt_s(base["elapsed"]), bu.fmt_s(res["elapsed"]),
+                         f"{res['elapsed'] / base['elapsed']:.0f}", bu.fmt_mib(res["peak"]),
+                         f"{unit * 1e9:.3g}"])
+    comp = measured[1, 1]
+    err = max(float(np.max(np.abs(np.array(comp["std"][k]) - np.array(v))) / np.max(v))
+              for k, v in full["std"].items())
+    report.heading(f"Marching ETDM with the ballasted track (compression_rtol = {COMPRESSION:g}, 2 threads)")
+    report.table(["case", "steps", "columns", "DOFs (track + modes)", "no track", "track", "slowdown",
+                  "peak mem, track", "time / (steps · columns · DOFs) (ns)"], rows)
+    report.line(f"1 car, 1 × 32 m: the full quadrature factor ({full['columns']} columns) took "
+                f"{bu.fmt_s(full['elapsed'])}; the compressed one ({comp['columns']} columns) "
+                f"{bu.fmt_s(comp['elapsed'])}, its std within {err:.1e} of the peak std (worst output).")
+    report.line(f"load(1 min) at the end = {bu.load_average():.2f}")
 
 
 def argparse_help() -> str:

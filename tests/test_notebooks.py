@@ -53,6 +53,9 @@ EXPECTED = {
                                "interaction_step": 0.01, "random_speeds": 1, "random_dt": 0.002},
                               ["en1991_acceleration_envelope.png", "en1991_dynamic_enhancement.png",
                                "en1991_interaction.png", "en1991_signature.png"]),
+    "13_track.ipynb": ({"n_cars": 1, "wavelengths": [2.0, 120.0], "approach": 10.0, "taper": 5.0,
+                        "deck_end_dt": 0.0005},
+                       ["track_receptance.png", "track_coach.png", "track_train.png", "track_deck_end.png"]),
 }
 
 
