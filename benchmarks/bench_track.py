@@ -19,15 +19,15 @@ Measured, each in a fresh interpreter (``--case``) so that its peak resident mem
   with and without the track. With a track every column of the covariance factor marches
   the whole structure (thousands of track DOFs), so the time grows as
   n_steps × columns × structure DOFs. Measured on reduced trains (1 and 2 cars over one
-  and over five spans); the 8-car cases are **extrapolated** from the 2-car case of the
-  same bridge by that law (their steps, columns and DOFs computed, not marched), unless
-  ``--measure-8`` marches them too. The compressed factor's error is measured on the
+  span, 1 car over five); the 8-car cases are **extrapolated** from the largest measured
+  train of the same bridge by that law (their steps, columns and DOFs computed, not
+  marched), unless ``--measure-8`` marches them too. The compressed factor's error is measured on the
   1-car, 1-span case against the full factor (max abs Δstd over the peak std).
 
 Printed: the structure's size (DOFs: track, modes), the time per step, and the slowdown
 against the crossing without a track. Nothing is asserted.
 
-Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE] [--measure-8]
+Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE] [--etdm-only] [--measure-8]
 """
 
 from __future__ import annotations
@@ -122,6 +122,7 @@ def fresh(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
 def main() -> None:
     p = bu.parser(__doc__.splitlines()[0])
     p.add_argument("--case", nargs=5, help=argparse_help())
+    p.add_argument("--etdm-only", action="store_true", help="only the marching-ETDM table")
     p.add_argument("--measure-8", action="store_true",
                    help="also march the 8-car cases by ETDM with the track (long: tens of minutes)")
     args = p.parse_args()
@@ -131,6 +132,10 @@ def main() -> None:
         return
     report = bu.Report(args.markdown)
     report.line(bu.machine_line())
+    if args.etdm_only:
+        etdm_table(report, args)
+        report.write(args.out)
+        return
     n_mc = 50 if args.quick else 100
     cases = [(1, 1), (8, 1)] + ([] if args.quick else [(8, 5)])
     rows = []
@@ -160,27 +165,28 @@ def etdm_table(report, args) -> None:
     import numpy as np
 
     rows, per_unit, measured = [], {}, {}
-    spans = (1,) if args.quick else (1, 5)
     full = fresh("etdm_full", 1, 1, True, 0)
-    for n_spans in spans:
-        for n_cars in (1, 2, 8):
+    # measured: the largest reduced train of each bridge is the base of its extrapolation
+    plan = {1: (1, 2, 8)} if args.quick else {1: (1, 2, 8), 5: (1, 8)}
+    for n_spans, trains in plan.items():
+        for n_cars in trains:
             label = f"{n_cars} car{'s' if n_cars > 1 else ''}, {n_spans} × 32 m"
             if n_cars == 8 and not args.measure_8:
                 size = fresh("size", n_cars, n_spans, True, 0)
                 dofs = size["n_track"] + size["n_modes"]
                 work = size["n_steps"] * size["columns"] * dofs
+                base_cars = max(c for c, s in measured if s == n_spans)
                 predicted = per_unit[n_spans] * work
                 rows.append([label, size["n_steps"], size["columns"],
                              f"{size['n_track']} + {size['n_modes']}",
                              "—", f"≈ {bu.fmt_s(predicted)} (extrapolated)", "—", "not measured",
-                             f"{per_unit[n_spans] * 1e9:.3g} (of the 2-car case)"])
+                             f"{per_unit[n_spans] * 1e9:.3g} (of the {base_cars}-car case)"])
                 continue
             base = fresh("etdm", n_cars, n_spans, False, 0)
             res = measured[n_cars, n_spans] = fresh("etdm", n_cars, n_spans, True, 0)
             dofs = res["n_track"] + res["n_modes"]
             unit = res["elapsed"] / (res["n_steps"] * res["columns"] * dofs)
-            if n_cars == 2:
-                per_unit[n_spans] = unit
+            per_unit[n_spans] = unit  # the last (largest) measured train of this bridge
             rows.append([label, res["n_steps"], res["columns"], f"{res['n_track']} + {res['n_modes']}",
                          bu.fmt_s(base["elapsed"]), bu.fmt_s(res["elapsed"]),
                          f"{res['elapsed'] / base['elapsed']:.0f}", bu.fmt_mib(res["peak"]),

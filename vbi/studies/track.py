@@ -172,7 +172,8 @@ class TrackComparison:
         first mode without a track; with one, the coupled track–bridge structure's.
     mass_estimate : float, Hz
         ``f₁ √(μ/(μ + m_t))``: the first frequency with the track's mass riding on the
-        deck (``μ`` the deck's mass per metre, ``m_t`` :func:`track_mass_per_length`).
+        deck (``μ`` the deck's mass per metre, ``m_t`` :func:`track_mass_per_length`);
+        NaN when the bridge has no uniform ``mass_per_length`` (a modal bridge).
     """
 
     problems: dict = field(repr=False)
@@ -313,7 +314,8 @@ def track_comparison(problem: Problem, track: Track, spectrum, deck_output: str 
     TypeError
         When ``track`` is not a :class:`vbi.Track` or ``problem`` not a Problem.
     ValueError
-        When ``problem`` has moving loads, or ``k_sigma`` is negative.
+        When ``problem`` has moving loads, ``k_sigma`` is negative, ``compression_rtol``
+        is not positive, or an output is unknown.
     """
     if not isinstance(problem, Problem):
         raise TypeError(f"problem must be a vbi.Problem, got {type(problem).__name__}")
@@ -329,21 +331,22 @@ def track_comparison(problem: Problem, track: Track, spectrum, deck_output: str 
     spectrum = as_spectrum(spectrum)
     for p in problems.values():  # every output checked before any run starts
         parse_outputs(p, outputs)
+    mu = _deck_mass_per_length(problem)
     stats = {case: etdm(p, spectrum, outputs=outputs, variant="marching",
                         compression_rtol=compression_rtol, workers=workers)
              for case, p in problems.items()}
     f1 = {case: first_structure_frequency(p) for case, p in problems.items()}
-    mu = _deck_mass_per_length(problem)
     estimate = f1[CASES[0]] * np.sqrt(mu / (mu + track_mass_per_length(track)))
     return TrackComparison(problems, stats, deck_output, k_sigma, f1, float(estimate))
 
 
 def _deck_mass_per_length(problem: Problem) -> float:
-    bridge = problem.bridge
-    mu = getattr(bridge, "mass_per_length", None)
+    """The deck's mass per metre, kg/m; NaN when the bridge has none or it varies."""
+    mu = getattr(problem.bridge, "mass_per_length", None)
     if mu is None:
-        raise ValueError("the bridge has no mass_per_length: the mass estimate needs a uniform deck")
-    return float(np.mean(mu))
+        return float("nan")
+    mu = np.atleast_1d(np.asarray(mu, dtype=float))
+    return float(mu[0]) if np.all(mu == mu[0]) else float("nan")
 
 
 # ---------------------------------------------------------------------------- deck end
