@@ -119,8 +119,9 @@ def test_the_track_mass_lowers_the_first_frequency_as_the_mass_estimate_says():
 def test_the_continuous_rail_smooths_the_abutment_step():
     """One coach at 300 km/h off a 32 m span, Δt = 0.25 ms. Without a track the leading
     wheel unloads by 0.113 at 0.146 m past the end (the velocity-step estimate: 0.123 at
-    0.124 m); on the continuous rail the peak near the end is 0.050, within 10 % of what
-    the sleepers passing give on the deck (0.046): the step is gone (measured)."""
+    0.124 m); on the continuous rail the peak near the end is 0.050, within 10 % of the
+    largest mean unloading on the deck 2 m clear of its ends (0.046): the step is gone
+    (measured)."""
     coach = vbi.catalogue_vehicle("ave_s103_intermediate_coach")
     beam = vbi.Beam(32.0, 2.8e11, 3.0e4, n_elements=8, damping=vbi.ModalDamping(0.01))
     problem = vbi.Problem(coach, beam, speed=300 / 3.6, contact_stiffness=2e9, dt=0.00025, approach=5.0)

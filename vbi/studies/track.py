@@ -385,8 +385,8 @@ class DeckEndComparison:
 
     def level_on_deck(self, case: str, axle: int = 0, margin: float = 2.0) -> float:
         """The largest mean unloading of ``axle`` on the deck, ``margin`` m clear of its
-        ends: with a track the sleepers passing under the wheel, without one zero up to
-        the deck's own vibration.
+        ends (the deck's and the vehicle's vibration, and with a track the sleepers
+        passing under the wheel): what the peak near the end is compared with.
 
         Parameters
         ----------

@@ -782,9 +782,9 @@ def plot_deck_end_comparison(comparison, axle: int = 0, ax=None, window: tuple[f
     ax.plot([base.estimate_distance[axle]], [base.estimate[axle]], "o", mfc="none", color="0.3",
             label="estimate of the step onto rigid ground, v θ √(k m_w)/G")
     ax.axvline(0.0, color="0.3", lw=0.8, ls=":")
-    ax.text(-0.05, 0.03, "bridge end", transform=ax.get_xaxis_transform(), fontsize=8, va="bottom",
-            ha="right")
-    ax.set_xlabel(f"distance of axle {axle + 1} past the bridge end (m)")
+    ax.set_xlabel(f"distance of axle {axle + 1} past the bridge end (m; the end dotted at 0)")
     ax.set_ylabel("mean wheel unloading −F/G")
-    ax.legend(fontsize=8)
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + 0.4 * (hi - lo))  # room for the legend above the curves
+    ax.legend(fontsize=8, loc="upper left")
     return ax
