@@ -21,13 +21,15 @@ Measured, each in a fresh interpreter (``--case``) so that its peak resident mem
   n_steps × columns × structure DOFs. Measured on reduced trains (1 and 2 cars over one
   span, 1 car over five); the 8-car cases are **extrapolated** from the largest measured
   train of the same bridge by that law (their steps, columns and DOFs computed, not
-  marched), unless ``--measure-8`` marches them too. The compressed factor's error is measured on the
-  1-car, 1-span case against the full factor (max abs Δstd over the peak std).
+  marched), unless ``--measure-8`` marches them too. With ``--full-factor`` the compressed
+  factor's error is measured on the 1-car, 1-span case against the full factor (max abs
+  Δstd over the peak std).
 
 Printed: the structure's size (DOFs: track, modes), the time per step, and the slowdown
 against the crossing without a track. Nothing is asserted.
 
-Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE] [--etdm-only] [--measure-8]
+Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE] [--etdm-only] [--full-factor]
+       [--measure-8]
 """
 
 from __future__ import annotations
@@ -116,13 +118,19 @@ def run_case(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
 def fresh(kind: str, n_cars: int, n_spans: int, track: bool, n: int) -> dict:
     out = subprocess.run([sys.executable, __file__, "--case", kind, str(n_cars), str(n_spans),
                           str(int(track)), str(n)], capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    brief = {k: v for k, v in res.items() if k != "std"}
+    print(f"  [{kind}, {n_cars} cars, {n_spans} spans, track={track}] {json.dumps(brief)}", file=sys.stderr,
+          flush=True)
+    return res
 
 
 def main() -> None:
     p = bu.parser(__doc__.splitlines()[0])
     p.add_argument("--case", nargs=5, help=argparse_help())
     p.add_argument("--etdm-only", action="store_true", help="only the marching-ETDM table")
+    p.add_argument("--full-factor", action="store_true",
+                   help="also march the full factor (1 car, 1 span): the compression's error")
     p.add_argument("--measure-8", action="store_true",
                    help="also march the 8-car cases by ETDM with the track (long: tens of minutes)")
     args = p.parse_args()
@@ -165,7 +173,7 @@ def etdm_table(report, args) -> None:
     import numpy as np
 
     rows, per_unit, measured = [], {}, {}
-    full = fresh("etdm_full", 1, 1, True, 0)
+    full = fresh("etdm_full", 1, 1, True, 0) if args.full_factor else None
     # measured: the largest reduced train of each bridge is the base of its extrapolation
     plan = {1: (1, 2, 8)} if args.quick else {1: (1, 2, 8), 5: (1, 8)}
     for n_spans, trains in plan.items():
@@ -192,14 +200,15 @@ def etdm_table(report, args) -> None:
                          f"{res['elapsed'] / base['elapsed']:.0f}", bu.fmt_mib(res["peak"]),
                          f"{unit * 1e9:.3g}"])
     comp = measured[1, 1]
-    err = max(float(np.max(np.abs(np.array(comp["std"][k]) - np.array(v))) / np.max(v))
-              for k, v in full["std"].items())
     report.heading(f"Marching ETDM with the ballasted track (compression_rtol = {COMPRESSION:g}, 2 threads)")
     report.table(["case", "steps", "columns", "DOFs (track + modes)", "no track", "track", "slowdown",
                   "peak mem, track", "time / (steps · columns · DOFs) (ns)"], rows)
-    report.line(f"1 car, 1 × 32 m: the full quadrature factor ({full['columns']} columns) took "
-                f"{bu.fmt_s(full['elapsed'])}; the compressed one ({comp['columns']} columns) "
-                f"{bu.fmt_s(comp['elapsed'])}, its std within {err:.1e} of the peak std (worst output).")
+    if full is not None:
+        err = max(float(np.max(np.abs(np.array(comp["std"][k]) - np.array(v))) / np.max(v))
+                  for k, v in full["std"].items())
+        report.line(f"1 car, 1 × 32 m: the full quadrature factor ({full['columns']} columns) took "
+                    f"{bu.fmt_s(full['elapsed'])}; the compressed one ({comp['columns']} columns) "
+                    f"{bu.fmt_s(comp['elapsed'])}, its std within {err:.1e} of the peak std (worst output).")
     report.line(f"load(1 min) at the end = {bu.load_average():.2f}")
 
 
