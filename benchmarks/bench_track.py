@@ -187,7 +187,7 @@ def etdm_table(report, args) -> None:
                 predicted = per_unit[n_spans] * work
                 rows.append([label, size["n_steps"], size["columns"],
                              f"{size['n_track']} + {size['n_modes']}",
-                             "—", f"≈ {bu.fmt_s(predicted)} (extrapolated)", "—", "not measured",
+                             "—", f"≈ {predicted / 60:.0f} min (extrapolated)", "—", "not measured",
                              f"{per_unit[n_spans] * 1e9:.3g} (of the {base_cars}-car case)"])
                 continue
             base = fresh("etdm", n_cars, n_spans, False, 0)
