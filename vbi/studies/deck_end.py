@@ -12,7 +12,8 @@ given a velocity step: the contact force falls by up to
 i.e. ``v π/(2 ω_c)`` metres past the end (the suspension above the wheel is far softer
 than the contact spring). This unloading is in the mean, the smooth-deck response, and
 the same at every support of a chain of simple spans; a rail continuous over the
-abutment would round the kink off, which this model (rigid ground, no track) does not.
+abutment rounds the kink off, which this model (rigid ground, no track) does not:
+``vbi.studies.track.deck_end_comparison`` runs the same crossing with a track.
 
 :func:`deck_end_study` runs the smooth-deck crossing and returns the mean unloading of
 each axle against its position relative to the bridge end, with the estimate above.

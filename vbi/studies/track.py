@@ -300,8 +300,10 @@ def track_comparison(problem: Problem, track: Track, spectrum, deck_output: str 
         k of "mean + k std", >= 0.
     compression_rtol : float or None
         Of :func:`vbi.etdm` (the compressed quadrature factor; None: the full factor).
-        The default 1e-4 changes the std by at most 1e-3 of its peak (measured in
-        ``tests/test_track_study.py``) at a third of the columns.
+        Measured with the default 1e-4 against the full factor: one coach over a 32 m
+        span, the std within 1.2e-4 of its peak (100 m approach) and 1e-3 (20 m), at
+        0.43 and 0.37 of the columns; but a quarter car over a 12 m span (a 3 m
+        approach) 5.5e-2 for the contact force: check it on a new problem, or pass None.
     workers : int, optional
         Threads of marching ETDM (default the usable cores); results do not depend on it.
 
