@@ -3,7 +3,7 @@
 What is measured
     ``vbi.simulate(problem, r, solver)`` for solver ∈ {"direct", "iteration"} and model ∈
     {"simplified", "conventional"}: ``problem = vbi.paper_problem(model)`` (v = 20 m/s,
-    Δt = 0.02 s, 50 beam elements), ``r = vbi.Irregularity().sample(1, seed=0)[0]``,
+    Δt = 0.02 s, 50 beam elements), ``r = vbi.Irregularity().sample(1, rng=0)[0]``,
     default outputs (every DOF, accelerations, mid-span, contact forces).
 
 How
@@ -43,7 +43,7 @@ t0 = time.perf_counter()
 import vbi
 t1 = time.perf_counter()
 p = vbi.paper_problem(sys.argv[1])
-r = vbi.Irregularity().sample(1, seed=0)[0]
+r = vbi.Irregularity().sample(1, rng=0)[0]
 vbi.simulate(p, r, solver=sys.argv[2])
 t2 = time.perf_counter()
 print(json.dumps({"import": t1 - t0, "first": t2 - t1}))
