@@ -41,14 +41,14 @@ from typing import NamedTuple
 import numpy as np
 
 from .._validation import integer_at_least, positive
-from ..elements.bouc_wen import flow_n1
 from ..elements.contact import ContactLaw
 from .excitation import evaluate_profile
-from .newton import newton, raise_not_converged
+from .newton import raise_not_converged
 from .outputs import parse_outputs
 from .problem import Problem
 from .results import NonlinearSimulationResult
 from .taps import OutputTaps
+from .vehicle_elements import VehicleElements, solve_elements_and_contact
 
 __all__ = ["CrossingModel", "CrossingState", "Predicted", "newton_crossing"]
 
@@ -93,35 +93,6 @@ class Predicted(NamedTuple):
     G: np.ndarray
 
 
-def _bouc_wen_law(groups):
-    """The elements' flow: (z0, Δ0, Δ1) → (h1, ∂h1/∂Δ1, z1), grouped by identical elements."""
-    if len(groups) == 1 and groups[0][0].n == 1.0:
-        # the usual case: every element alike (one group holds them all, in order), n = 1
-        bw = groups[0][0]
-        scale = (1.0 - bw.alpha) * bw.stiffness
-
-        def law_alike(z0, d0, d1):
-            z1, dz = flow_n1(bw, z0, d0, d1)
-            return scale * z1, scale * dz, z1
-
-        return law_alike
-
-    def law(z0, d0, d1):
-        h = np.empty_like(d1)
-        dh = np.empty_like(d1)
-        z = np.empty_like(d1)
-        for bw, idx in groups:
-            if bw.n == 1.0:
-                z1, dz = flow_n1(bw, z0[:, idx], d0[:, idx], d1[:, idx])
-            else:
-                z1, dz = bw.increment(z0[:, idx], d0[:, idx], d1[:, idx])
-            s = (1.0 - bw.alpha) * bw.stiffness
-            h[:, idx], dh[:, idx], z[:, idx] = s * z1, s * dz, z1
-        return h, dh, z
-
-    return law
-
-
 class CrossingModel:
     """The per-problem matrices of (NC1)–(NC2) and one Newton time step for a batch.
 
@@ -147,46 +118,34 @@ class CrossingModel:
                              "vbi.solvers.track_crossing)")
         self.problem = problem
         vehicle = problem.vehicle
-        self.elements = vehicle.elements
-        E, na, nd = len(self.elements), vehicle.n_axles, vehicle.n_dof
-        self.n_elements, self.n_axles = E, na
-        Ah = np.zeros((nd, E))
-        Bd = np.zeros((E, nd))
-        for e, el in enumerate(self.elements):
-            Ah[:, e], Bd[e] = el.force_direction, el.deflection
-        self.Ah, self.Bd = Ah, Bd
-        groups = {}
-        for e, el in enumerate(self.elements):
-            groups.setdefault(el.element, []).append(e)
-        self.groups = [(bw, np.array(idx)) for bw, idx in groups.items()]
-        self.alpha = np.array([el.element.alpha for el in self.elements])
-        self.k_el = np.array([el.element.stiffness for el in self.elements])
-        self.contact = ContactLaw(problem.contact, problem.axle_stiffness, vehicle.axle_loads)
         veh, bri = problem.vehicle_integrator, problem.bridge_integrator
         self.veh, self.bri = veh, bri
-        Kv = veh.Khat_inv
-        wheel = list(vehicle.wheel_dofs)
+        #: the vehicle's hysteretic part (:class:`vbi.solvers.vehicle_elements.VehicleElements`)
+        part = VehicleElements(vehicle, veh)
+        self.vehicle_part = part
+        self.elements = part.elements
+        E, na = part.n_elements, part.n_axles
+        self.n_elements, self.n_axles = E, na
+        self.Ah, self.Bd, self.groups = part.Ah, part.Bd, part.groups
+        self.alpha, self.k_el = part.alpha, part.k_el
+        wheel = part.wheel
         self.wheel = wheel
-        self.gain_F = Kv[:, wheel].T.copy()  # (na, nd): F @ gain_F = K̂⁻¹ L F
-        self.gain_h = (Kv @ Ah).T.copy()  # (E, nd): h @ gain_h = K̂⁻¹ A_h h
-        self.GvF = Bd @ Kv[:, wheel]  # (E, na): ∂Δ/∂F
-        self.Gvh = Bd @ Kv @ Ah  # (E, E): −∂Δ/∂h
-        self.Wvh = Kv[wheel] @ Ah  # (na, E): ∂δ/∂h
+        self.gain_F, self.gain_h = part.gain_F, part.gain_h
+        self.GvF, self.Gvh, self.Wvh = part.GvF, part.Gvh, part.Wvh
+        self.contact = ContactLaw(problem.contact, problem.axle_stiffness, vehicle.axle_loads)
         phi = problem.contact_modes
         self.phi = phi
         Db = np.einsum("jam,m,jbm->jab", phi, bri.Khat_inv, phi)
-        self.Dtot = Db + Kv[np.ix_(wheel, wheel)][None]  # (n+1, na, na): −∂δ/∂F
+        self.Dtot = Db + part.Dv[None]  # (n+1, na, na): −∂δ/∂F
         self.G = vehicle.axle_loads
         self.gravity_u = np.einsum("jab,b->ja", Db, self.G)
         k = problem.axle_stiffness
         #: (n+1, na, na): (I + k·D_tot)⁻ᵀ, the linear-contact solve of the Newton start
         self.contact_inv_T = np.linalg.inv(np.eye(na)[None] + k[None, :, None] * self.Dtot).transpose(0, 2, 1)
-        yield_force = np.array([el.element.stiffness * el.element.yield_displacement
-                                for el in self.elements])
         contact_scale = np.where(self.G > 0, self.G, problem.axle_stiffness * 1e-3)
-        self.scale = np.concatenate([yield_force, contact_scale])
+        self.scale = np.concatenate([part.yield_force, contact_scale])
         self.generalized = veh.alpha_f != 0.0
-        self.law = _bouc_wen_law(self.groups)
+        self.law = part.law
 
     @property
     def is_linear(self) -> bool:
@@ -339,49 +298,20 @@ class CrossingModel:
             If Newton's method does not converge in ``max_iterations``.
         """
         law = self.law if law is None else law
-        E = self.n_elements
-        G, D_hat, d_hat = pre.G, pre.D_hat, pre.d_hat
-        Dtot = self.Dtot[j]
-        m = E + self.n_axles
-        eye = np.eye(m)
-
-        def evaluate(x, sel, jacobian=True):
-            h, F = x[:, :E], x[:, E:]
-            D = D_hat[sel] + F @ self.GvF.T - h @ self.Gvh.T
-            d = d_hat[sel] - F @ Dtot.T + h @ self.Wvh.T
-            hl, dh, z = law(st.z[sel], st.D[sel], D)
-            Fl, dF = self.contact.force(d)
-            R = np.concatenate([h - hl, F - Fl], axis=1)
-            if not jacobian:
-                return R, None, z
-            J = np.broadcast_to(eye, (x.shape[0], m, m)).copy()
-            J[:, :E, :E] += dh[:, :, None] * self.Gvh[None]
-            J[:, :E, E:] -= dh[:, :, None] * self.GvF[None]
-            J[:, E:, :E] -= dF[:, :, None] * self.Wvh[None]
-            J[:, E:, E:] += dF[:, :, None] * Dtot[None]
-            return R, J, z
-
-        everything = slice(None)
-        if exact_linear:  # one update from x = 0 (fewer cancellations than from x_{j−1})
-            zero = np.zeros((D_hat.shape[0], m))
-            if uniform:
-                R = evaluate(zero, everything, jacobian=False)[0]
-                J = evaluate(zero[:1], slice(0, 1))[1][0]
-                x = np.linalg.solve(J, -R.T).T
-            else:
-                R, J, _ = evaluate(zero, everything)
-                x = np.linalg.solve(J, -R[..., None])[..., 0]
-            z = evaluate(x, everything, jacobian=False)[2]
-            return x, z, 1, 0.0
-        # start: h of the last step; F of the linear contact spring for that h (the exact
-        # solution while every wheel is in contact; otherwise on the right side of the kink)
-        F0 = self.contact.k * (d_hat + st.h @ self.Wvh.T)
-        F0 = F0 @ self.contact_inv_T[j]
-        if self.contact.mode != "linear":
-            F0 = np.maximum(F0, -G)
-        x = np.concatenate([st.h, F0], axis=1)
-        return newton(evaluate, x, self.scale, tol, max_iterations,
-                      lambda active, err, it: self._fail(j, active, err, tol, max_iterations, it))
+        G, d_hat = pre.G, pre.d_hat
+        x = None
+        if not exact_linear:
+            # start: h of the last step; F of the linear contact spring for that h (the exact
+            # solution while every wheel is in contact; otherwise on the right side of the kink)
+            F0 = self.contact.k * (d_hat + st.h @ self.Wvh.T)
+            F0 = F0 @ self.contact_inv_T[j]
+            if self.contact.mode != "linear":
+                F0 = np.maximum(F0, -G)
+            x = np.concatenate([st.h, F0], axis=1)
+        return solve_elements_and_contact(
+            self.vehicle_part, self.contact, law, st.z, st.D, pre.D_hat, d_hat, self.Dtot[j], x, self.scale,
+            tol, max_iterations, lambda active, err, it: self._fail(j, active, err, tol, max_iterations, it),
+            exact_linear, uniform)
 
     def advance(self, j: int, st: CrossingState, pre: Predicted, x, z) -> CrossingState:
         """The state at t_j from the predictors and the solved local forces.
@@ -436,7 +366,7 @@ class CrossingModel:
         (..., E) ndarray
             N.
         """
-        return self.alpha * self.k_el * D + (1.0 - self.alpha) * self.k_el * z
+        return self.vehicle_part.element_force(D, z)
 
 
 
