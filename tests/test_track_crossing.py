@@ -187,7 +187,7 @@ def test_what_a_track_does_not_support_yet_says_so():
             call()
     with pytest.raises(NotImplementedError, match="start=.static. with contact_damping"):
         problem.replace(contact_damping=1e4)
-    with pytest.raises(NotImplementedError, match="Bouc–Wen"):
+    with pytest.raises(NotImplementedError, match="start='static' with Bouc–Wen elements and a track"):
         problem.replace(vehicle=vbi.vehicle_model("conventional", secondary=vbi.BoucWen()))
     with pytest.raises(TypeError, match="vbi.Track"):
         problem.replace(track="ballasted")

@@ -126,13 +126,14 @@ class Problem(Immutable):
         and an acceleration are supported, by :func:`vbi.simulate` and
         :func:`vbi.monte_carlo` (``solver="direct"``, or ``"newton"`` for "loss" and
         "hertz"), and for the linear ones marching ETDM and PEM; Bouc–Wen vehicle
-        elements are not yet (NotImplementedError).
+        elements by :func:`vbi.simulate` and :func:`vbi.monte_carlo` with
+        ``solver="newton"`` (not with ``start="static"``).
     start : {"zero", "static"}
         "zero" (default): the paper's zero initial state with every load at t_0 zero.
         "static": the static equilibrium of the whole coupled system under the axle loads
         at t_0, at rest (:mod:`vbi.solvers.static_start`; under "hertz" the Hertzian
-        one). Not yet with ``contact_damping``, nor, without a track, with a nonlinear
-        contact law or Bouc–Wen elements (NotImplementedError).
+        one). Not yet with ``contact_damping``, nor with Bouc–Wen elements, nor, without
+        a track, with a nonlinear contact law (NotImplementedError).
     max_frequency : float or {"en1991"}, optional
         Keep the bridge modes up to this frequency, Hz (:meth:`vbi.Bridge.modes_up_to`),
         instead of giving ``n_modes`` (not both). ``"en1991"`` is EN 1991-2's cut-off
@@ -324,6 +325,10 @@ class Problem(Immutable):
             raise NotImplementedError("start='static' with Bouc–Wen elements or a nonlinear contact law "
                                       "is not supported yet without a track (the track engine takes "
                                       "it for contact='loss' and 'hertz')")
+        if self.start == "static" and self.track is not None and getattr(vehicle, "elements", ()):
+            raise NotImplementedError("start='static' with Bouc–Wen elements and a track is not supported "
+                                      "yet (the elements' static state depends on their loading path); "
+                                      "use start='zero' with an approach to let the start transient decay")
         if self.start == "static" and self.has_contact_damping:
             raise NotImplementedError("start='static' with contact_damping is not supported yet")
 

@@ -32,6 +32,16 @@ Contact laws (:class:`vbi.Problem` ``contact=``), the same as without a track:
   started from the linear solution clipped at −G: where no wheel leaves the rail under
   "loss" that start is the answer, and the crossing equals "linear" bit for bit.
 
+Bouc–Wen vehicle elements (:meth:`vbi.VehicleModel.with_elements`, ``solver="newton"``):
+the vehicle is integrated with its linear stiffness K_lin and the hysteretic forces h
+join the contact forces as unknowns of the step, (VE3) of
+:mod:`vbi.solvers.vehicle_elements` — the no-track crossing's element law, residual and
+Jacobian — with ``D_tot = W K̂_v⁻¹ L_v + D_s`` and ``d̂ = rhs`` above: the structure
+enters through its linear flexibility at the contact points only. Newton starts from
+h of the last step and the linear contact's F for it (clipped at −G for "loss" and
+"hertz"); with every α = 1 and the linear contact one update from zero solves it. Not
+with ``start="static"`` (the elements' static state depends on their loading path).
+
 Tyre damping (``contact_damping``) adds ``c δ̇`` to the linear spring, δ̇ holding the
 rail's velocity and the convective term ẋ·w′ of the wheel moving over the deflected rail
 (:func:`_damped_forces`). Several vehicles (:class:`vbi.Moving`) and accelerations need
@@ -58,6 +68,7 @@ from .outputs import parse_outputs
 from .results import SimulationResult
 from .static_start import static_state
 from .taps import Recorder
+from .vehicle_elements import VehicleElements, solve_elements_and_contact
 
 __all__ = ["march_track", "simulate_track", "TrackSimulationResult"]
 
@@ -76,12 +87,22 @@ class TrackSimulationResult(SimulationResult):
         The structure's states z (track DOFs, then the bridge's modal coordinates) of a
         single run; None for a batch.
     newton_iterations : (n + 1,) int ndarray, optional
-        With ``contact="loss"`` or ``"hertz"``: Newton updates used at each step (the most
-        any sample needed; 0 where the linear start was the answer). None otherwise.
+        With ``contact="loss"`` or ``"hertz"``, or Bouc–Wen vehicle elements: Newton updates
+        used at each step (the most any sample needed; 0 where the linear start was the
+        answer). None otherwise.
+    element_names : tuple of str
+        Names of the vehicle's hysteretic elements (empty without).
+    element_deflection, element_z, element_force : ndarray, ``([S,] n + 1, E)``, optional
+        With Bouc–Wen elements: Δ_e (m), z_e (m) and the spring force
+        α·k·Δ + (1 − α)·k·z (N) of each element. None without.
     """
 
     structure_history: np.ndarray | None = None
     newton_iterations: np.ndarray | None = None
+    element_names: tuple = ()
+    element_deflection: np.ndarray | None = None
+    element_z: np.ndarray | None = None
+    element_force: np.ndarray | None = None
 
     def _history(self) -> np.ndarray:
         if self.structure_history is None:
@@ -208,7 +229,8 @@ def _initial_states(problem, n_batch: int, gravity: bool):
 
 def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, observe: Callable,
                 gravity: bool = True, tol: float = 1e-10, max_iterations: int = 50,
-                rate: Callable[[int], np.ndarray] | None = None) -> np.ndarray:
+                rate: Callable[[int], np.ndarray] | None = None,
+                elements_out: dict | None = None) -> np.ndarray:
     """The direct solver with a track, marching a batch step by step.
 
     Same interface as :func:`vbi.solvers.coupled.march`: ``excitation(j)`` gives the
@@ -218,7 +240,10 @@ def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, 
     ``max_iterations``: Newton's method of ``contact="loss"`` and ``"hertz"`` (the scaled
     residual ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`). ``rate(j)``:
     with contact damping, the rate of the windowed irregularity at the contact points,
-    d r̃/dt (m/s), ``(n_batch, n_axles)`` (see :func:`_damped_forces`).
+    d r̃/dt (m/s), ``(n_batch, n_axles)`` (see :func:`_damped_forces`). ``elements_out``:
+    with Bouc–Wen vehicle elements, a dict that receives their histories
+    ``"deflection"`` and ``"z"``, ``(n_batch, n + 1, E)`` m, and ``"part"``, the
+    :class:`vbi.solvers.vehicle_elements.VehicleElements`.
 
     Returns the Newton updates used at each step, ``(n + 1,)`` int (zeros for the linear
     and rigid contacts). ValueError for a nonlinear contact law without gravity (its
@@ -230,7 +255,8 @@ def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, 
         raise ValueError(f"contact={problem.contact!r} needs the axle loads (gravity=True): its law is "
                          f"defined about the static load G")
     with threadpool_limits(limits=1, user_api="blas"):
-        return _march(problem, excitation, n_batch, observe, gravity, tol, max_iterations, rate)
+        return _march(problem, excitation, n_batch, observe, gravity, tol, max_iterations, rate,
+                      elements_out)
 
 
 def _damped_forces(problem, j, r, rdot, rhs, A, X, dj, states, G):
@@ -282,7 +308,51 @@ def _contact_newton(j, t, law, rhs, A, system, G, tol, max_iterations):
     return F, iterations
 
 
-def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterations=50, rate=None):
+class _ElementWalk:
+    """The Bouc–Wen elements of a batch's vehicle on the track: their states and the step's
+    Newton solve of (VE3) (:mod:`vbi.solvers.vehicle_elements`) with the structure's
+    flexibility D_s under the wheels."""
+
+    def __init__(self, problem, n_batch: int, G: np.ndarray):
+        vehicle = problem.vehicle
+        self.part = VehicleElements(vehicle, problem.vehicle_integrator)
+        E = self.part.n_elements
+        self.contact = ContactLaw(problem.contact, problem.axle_stiffness, vehicle.axle_loads)
+        self.G = G
+        loads = vehicle.axle_loads
+        self.scale = np.concatenate([self.part.yield_force,
+                                     np.where(loads > 0, loads, problem.axle_stiffness * 1e-3)])
+        self.exact_linear = self.part.all_elastic and self.contact.is_linear
+        self.h, self.z, self.D = (np.zeros((n_batch, E)) for _ in range(3))
+        self.t = problem.t
+
+    def step(self, j, rhs, y_pred, Dtot, system, tol, max_iterations):
+        """Contact and hysteretic forces at t_j, (F, h), and the Newton updates used; the
+        element states move on to t_j."""
+        part, E = self.part, self.part.n_elements
+        D_hat = y_pred @ part.Bd.T
+        x0 = None
+        if not self.exact_linear:
+            # start: h of the last step, F of the linear contact spring for that h
+            F0 = np.linalg.solve(system, (rhs + self.h @ part.Wvh.T).T).T
+            if not self.contact.is_linear:
+                F0 = np.maximum(F0, -self.G)
+            x0 = np.concatenate([self.h, F0], axis=1)
+
+        def fail(active, err, iterations):
+            raise_not_converged(j, self.t[j], active, err, tol, max_iterations, iterations)
+
+        x, z, iterations, _ = solve_elements_and_contact(
+            part, self.contact, part.law, self.z, self.D, D_hat, rhs, Dtot, x0, self.scale, tol,
+            max_iterations, fail, self.exact_linear)
+        h, F = x[:, :E], x[:, E:]
+        self.D = D_hat + F @ part.GvF.T - h @ part.Gvh.T
+        self.h, self.z = h, z
+        return F, h, iterations
+
+
+def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterations=50, rate=None,
+           elements_out=None):
     structure = problem.track_structure
     st = structure.integrator
     vehicle = problem.vehicle
@@ -309,6 +379,13 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
         if generalized and np.any(F):
             fv_prev = np.zeros_like(y)
             fv_prev[:, wheel] = F
+        hysteretic = bool(getattr(vehicle, "elements", ()))
+        if hysteretic:
+            part, ew = _ElementWalk(problem, n_batch, G), None
+            if elements_out is not None:
+                ew = np.zeros((2, n_batch, n1, part.part.n_elements))
+                elements_out["deflection"], elements_out["z"] = ew
+                elements_out["part"] = part.part
     observe(0, (y, yd, ydd), (z, zd, zdd), F)
     for j in range(1, n1):
         dj, Nj = dofs[j], N[j]
@@ -322,7 +399,12 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
             u_pred = np.einsum("sak,ak->sa", z_pred[:, dj], Nj)
             r_j = excitation(j)
             rhs = u_pred - Ds @ G + r_j - y_pred[:, wheel]
-            if damped:
+            if hysteretic:
+                F, h, iterations[j] = part.step(j, rhs, y_pred, Dv + Ds, compliance + Dv + Ds, tol,
+                                                max_iterations)
+                if ew is not None:
+                    ew[0][:, j], ew[1][:, j] = part.D, part.z
+            elif damped:
                 F = _damped_forces(problem, j, r_j, rate(j), rhs, Dv + Ds, X, dj,
                                    ((y, yd, ydd), (z, zd, zdd), z_pred), G)
             elif law is None:
@@ -331,11 +413,13 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
                 F, iterations[j] = _contact_newton(j, problem.t[j], law, rhs, Dv + Ds, compliance + Dv + Ds,
                                                    G, tol, max_iterations)
             y_new = y_pred + F @ veh_gain
+            if hysteretic:
+                y_new = y_new - h @ part.part.gain_h
             yd, ydd = veh.finish(y_new, y, yd, ydd)
             y = y_new
             if generalized:
-                fv_prev = np.zeros_like(y)
-                fv_prev[:, wheel] = F
+                fv_prev = -h @ part.part.Ah.T if hysteretic else np.zeros_like(y)
+                fv_prev[:, wheel] += F
             load = -G - F
         z_new = z_pred + load @ X
         zd, zdd = st.finish(z_new, z, zd, zdd)
@@ -354,8 +438,9 @@ def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, 
 
     ``solver`` is "direct" for the linear and rigid contacts and "newton" (the same
     direct solver, with Newton's method on the contact forces in every step; ``tol``,
-    ``max_iterations``) for "loss" and "hertz"; "newton" on a linear problem is the
-    direct solver. The whole-process iteration is refused (ValueError): it converges
+    ``max_iterations``) for "loss" and "hertz" and for a vehicle with Bouc–Wen elements
+    (Newton on the element and contact forces together); "newton" on a linear problem is
+    the direct solver. The whole-process iteration is refused (ValueError): it converges
     only when the structure under the wheels is much stiffer than the contact springs,
     and a track (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty
     times softer. ``rate_values``: with contact damping, the rate of the windowed
@@ -378,10 +463,21 @@ def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, 
     if rate_values is not None:
         rate3 = rate_values[None] if rate_values.ndim == 2 else rate_values
         rate = lambda j: rate3[:, j]  # noqa: E731
+    elements = {} if getattr(problem.vehicle, "elements", ()) else None
     iterations = march_track(problem, lambda j: r3[:, j], r3.shape[0], rec.record, tol=tol,
-                             max_iterations=max_iterations, rate=rate)
+                             max_iterations=max_iterations, rate=rate, elements_out=elements)
     iterations.setflags(write=False)
+    extra = {}
+    if elements:
+        D, z = elements["deflection"], elements["z"]
+        f = elements["part"].element_force(D, z)
+        if squeeze:
+            D, z, f = D[0], z[0], f[0]
+        for arr in (D, z, f):
+            arr.setflags(write=False)
+        extra = dict(element_names=tuple(e.name for e in problem.vehicle.elements), element_deflection=D,
+                     element_z=z, element_force=f)
     return TrackSimulationResult(t=problem.t, histories=rec.histories(squeeze), solver=solver, sweeps=1,
                                  residual=0.0, problem=problem, structure_history=rec.modal,
-                                 newton_iterations=iterations if problem.is_nonlinear else None)
+                                 newton_iterations=iterations if problem.is_nonlinear else None, **extra)
 

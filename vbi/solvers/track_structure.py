@@ -188,7 +188,8 @@ def check_track(track, problem):
     The track engine (:mod:`vbi.solvers.track_crossing`) takes every contact
     (``"linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``) and ``contact_damping`` (with the
     linear spring), one vehicle or several (:class:`vbi.Moving`), at constant speed or
-    accelerating.
+    accelerating, and vehicles with hysteretic (Bouc–Wen) elements (``solver="newton"``;
+    :class:`vbi.Problem` refuses them with ``start="static"``).
 
     Parameters
     ----------
@@ -206,19 +207,12 @@ def check_track(track, problem):
     ------
     TypeError
         ``track`` is neither None nor a :class:`vbi.Track`.
-    NotImplementedError
-        What the track engine does not support yet: hysteretic (Bouc–Wen) vehicle
-        elements.
     """
     if track is None:
         return None
     if not isinstance(track, Track):
         raise TypeError(f"track must be None or a vbi.Track (e.g. vbi.Track.ballasted()), got "
                         f"{type(track).__name__}")
-    if getattr(problem.vehicle, "elements", ()):
-        raise NotImplementedError("hysteretic (Bouc–Wen) vehicle elements with a track are not "
-                                  "supported yet (the track engine solves the contact forces only); "
-                                  "without a track, vbi.simulate(..., solver='newton') takes them")
     return track
 
 

@@ -1,0 +1,132 @@
+"""Bouc–Wen vehicle elements with a track: Newton on the element and contact forces together.
+
+Tolerances, as measured (one coach over a 16 m span at 40 m/s, Δt = 0.004 s):
+
+* elastic elements (β = 0, γ = 1e-12: dz/dΔ = 1 − 1e-12·abs(z)/Δ_y, so z = Δ to about
+  1e-12 relative) against the linear vehicle: measured 1e-13 … 1e-11 of each history's
+  peak (the largest for the small body acceleration), asserted 1e-10;
+* α = 1 (the exact-linear path, one update from zero) against the linear vehicle: measured
+  below 1e-12, asserted 1e-10;
+* Monte Carlo (batches of 2) against per-sample runs: measured 2e-14 … 1.3e-12 of each
+  history's peak, the largest for the body acceleration; the linear vehicle on the same
+  track (solver="direct", no Newton) shows the same 1.3e-12: a batch's linear algebra
+  (several right-hand sides in one solve) rounds differently from one sample's. Asserted 1e-11.
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import vbi
+
+DECK = vbi.Beam(16.0, 2.0e10, 1.2e4, n_elements=16, damping=0.02)
+PROFILE = vbi.Irregularity().sample(1, rng=3)[0]
+OUTPUTS = ["bridge_midspan", "contact_force", "body_bounce_acc", "Zw1", "rail@8.0"]
+OPTIONS = dict(speed=40.0, contact_stiffness=2e9, dt=0.004, approach=4.0, taper=4.0, rho_inf=0.8)
+
+
+@pytest.fixture(autouse=True)
+def _quiet():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vbi.ResolutionWarning)
+        yield
+
+
+def coach(secondary=None, primary=None):
+    return vbi.vehicle_model("conventional", secondary=secondary, primary=primary)
+
+
+def problem(vehicle, track=None, **kw):
+    track = vbi.Track.ballasted() if track is None else track
+    return vbi.Problem(vehicle, DECK, track=track, **(OPTIONS | kw))
+
+
+def relative(a, b):
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+
+
+def stiff_track(scale):
+    """Supports ``scale`` times stiffer, track masses ``scale`` times lighter than the default."""
+    return vbi.Track.ballasted(pad_stiffness=6.5e7 * scale, ballast_stiffness=1.3775e8 * scale,
+                               subballast_stiffness=7.75e7 * scale, rail_mass_per_length=121.28 / scale,
+                               sleeper_mass=251.0 / scale, ballast_mass=531.4 / scale)
+
+
+@pytest.mark.parametrize("element", [vbi.BoucWen(beta=0.0, gamma=1e-12), vbi.BoucWen(alpha=1.0)],
+                         ids=["elastic", "alpha-one"])
+def test_elastic_elements_on_the_track_are_the_linear_vehicle(element):
+    linear = vbi.simulate(problem(coach()), PROFILE, outputs=OUTPUTS)
+    p = problem(coach(secondary=element, primary=element))
+    res = vbi.simulate(p, PROFILE, outputs=OUTPUTS)
+    assert res.solver == "newton" and res.element_names[0] == "secondary_front"
+    assert res.newton_iterations[1:].min() >= 1  # Newton ran at every step
+    for name in OUTPUTS:
+        assert relative(res[name], linear[name]) < 1e-10, name
+    # the elements' records: the force of (BW1) with each element's own stiffness
+    for e, el in enumerate(p.vehicle.elements):
+        np.testing.assert_allclose(res.element_force[:, e],
+                                   el.element.force(res.element_deflection[:, e], res.element_z[:, e]))
+
+
+def test_yielding_elements_on_a_stiff_light_track_tend_to_the_crossing_on_the_deck():
+    """The gap to the no-track Newton crossing falls with the track's stiffness until the
+    track model's own floor: the continuous rail's bending restraint at the deck ends and
+    between sleepers (the linear vehicle has the same floor, compared below)."""
+    bw = vbi.BoucWen()
+    outs = ["bridge_midspan", "body_bounce_acc", "Zw1"]
+    base = vbi.Problem(coach(secondary=bw), DECK, **OPTIONS)
+    r = lambda x: 4.0 * PROFILE(x)  # noqa: E731 - the secondary suspensions yield
+    ref = vbi.simulate(base, r, outputs=outs)
+    assert np.max(np.abs(ref.element_z)) > 0.9 * bw.ultimate_z
+    lin_base = base.replace(vehicle=coach())
+    lin_ref = vbi.simulate(lin_base, r, solver="direct", outputs=outs)
+    gaps, lin_gaps = [], []
+    for scale in (1.0, 1e2, 1e4):
+        res = vbi.simulate(base.replace(track=stiff_track(scale)), r, outputs=outs)
+        gap = {n: relative(res[n], ref[n]) for n in outs}
+        gap["z"] = relative(res.element_z, ref.element_z)
+        gaps.append(gap)
+        lin = vbi.simulate(lin_base.replace(track=stiff_track(scale)), r, solver="direct", outputs=outs)
+        lin_gaps.append({n: relative(lin[n], lin_ref[n]) for n in outs})
+    for name in ("body_bounce_acc", "Zw1", "z"):
+        assert gaps[0][name] > 5 * gaps[1][name] > 5 * gaps[2][name], (name, gaps)
+    assert gaps[2]["z"] < 2e-3 and gaps[2]["body_bounce_acc"] < 2e-3
+    # the deck's floor is the track model's, not the elements': the linear vehicle's is alike
+    assert gaps[0]["bridge_midspan"] > 3 * gaps[2]["bridge_midspan"]
+    assert 0.5 < gaps[2]["bridge_midspan"] / lin_gaps[2]["bridge_midspan"] < 2
+
+
+def test_monte_carlo_with_a_track_and_bouc_wen_is_the_per_sample_crossing():
+    p = problem(coach(secondary=vbi.BoucWen()), dt=0.008)
+    spectrum = vbi.German("high")
+    outs = ["bridge_midspan", "body_bounce_acc", "contact_force"]
+    mc = vbi.monte_carlo(p, spectrum, n_samples=4, rng=7, outputs=outs, batch_size=2, keep_samples=True,
+                         progress=False)
+    assert mc.info["solver"] == "newton"
+    from vbi.stochastic.montecarlo import batch_irregularity, batch_seeds
+    seeds, _ = batch_seeds(7, 2)
+    r = np.concatenate([batch_irregularity(p, spectrum, s, 2)[0] for s in seeds])
+    for i in range(4):
+        one = vbi.simulate(p, r[i], outputs=outs)
+        for name in outs:
+            assert relative(mc.samples[name][i], one[name]) < 1e-11, (i, name)
+    for name in outs:
+        np.testing.assert_allclose(mc.std[name], mc.samples[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-15)
+    # the same seed draws the same statistics, another seed others
+    again = vbi.monte_carlo(p, spectrum, n_samples=4, rng=7, outputs=outs, batch_size=2, progress=False)
+    other = vbi.monte_carlo(p, spectrum, n_samples=4, rng=8, outputs=outs, batch_size=2, progress=False)
+    for name in outs:
+        np.testing.assert_array_equal(again.std[name], mc.std[name])
+        assert relative(other.std[name][1:], mc.std[name][1:]) > 1e-3
+
+
+def test_what_bouc_wen_on_a_track_refuses():
+    vehicle = coach(secondary=vbi.BoucWen())
+    with pytest.raises(NotImplementedError, match="start='static' with Bouc–Wen elements and a track"):
+        problem(vehicle, start="static")
+    p = problem(vehicle)
+    with pytest.raises(ValueError, match="solver='newton'"):
+        vbi.simulate(p, PROFILE, solver="direct")
+    with pytest.raises(vbi.NewtonConvergenceError, match=r"step 1 \(t = 0.004 s\)"):
+        vbi.simulate(p, lambda x: 4.0 * PROFILE(x), max_iterations=1, tol=1e-15)
