@@ -20,7 +20,10 @@ Printed: the structure's size (DOFs: track, modes), the time per step, and the s
 against the crossing without a track. A second table: one crossing of the coach over one
 span with each contact law (``contact="linear"``, ``"rigid"``, ``"loss"``, ``"hertz"``), with
 the track against without (the Newton crossing for "loss" and "hertz"), the Newton updates
-summed over the steps and the steps at which some wheel is off the rail. Nothing is
+summed over the steps and the steps at which some wheel is off the rail; its last row,
+"bouc-wen", is the coach with Bouc–Wen secondary suspensions (``vbi.BoucWen()``) on the
+linear contact spring, Newton on the element and contact forces, from the zero start
+with the track (the static start is refused for hysteretic elements). Nothing is
 asserted.
 
 Usage: python benchmarks/bench_track.py [--quick] [--markdown] [--out FILE]
@@ -38,12 +41,15 @@ import _benchutil as bu
 def build(n_cars: int, n_spans: int, track: bool, contact: str = "linear"):
     import vbi
 
-    coach = vbi.vehicle_model("conventional")
+    hysteretic = contact == "bouc-wen"  # Bouc–Wen secondary suspensions, the linear contact spring
+    coach = vbi.vehicle_model("conventional", secondary=vbi.BoucWen() if hysteretic else None)
+    contact = "linear" if hysteretic else contact
     vehicle = coach if n_cars == 1 else vbi.Train.repeat(coach, n_cars, car_length=30.0)
     bridge = (vbi.Beam(32.0, 2.8e11, 3.0e4, n_elements=20) if n_spans == 1 else
               vbi.MultiSpanBeam(spans=[32.0] * n_spans, EI=2.8e11, mass_per_length=3.0e4,
                                 continuous=False, n_elements_per_span=20))
-    extra = dict(track=vbi.Track.ballasted(), start="static") if track else {}
+    # Bouc–Wen elements on a track start from zero (the static start is refused for them)
+    extra = dict(track=vbi.Track.ballasted(), start="zero" if hysteretic else "static") if track else {}
     problem = vbi.Problem(vehicle, bridge, speed=300 / 3.6, contact_stiffness=vbi.PAPER["k"].value,
                           dt=0.0025, approach=100.0, taper=20.0, contact=contact, **extra)
     point = "bridge_midspan" if n_spans == 1 else "span3_midspan"
@@ -130,7 +136,7 @@ def main() -> None:
                       "per step", "slowdown", "peak mem, no track", "peak mem, track"], rows)
     rows = []
     linear = None
-    for contact in ("linear", "rigid", "loss", "hertz"):
+    for contact in ("linear", "rigid", "loss", "hertz", "bouc-wen"):
         res = {track: fresh("simulate", 1, 1, track, 1, contact) for track in (False, True)}
         linear = res[True]["elapsed"] if linear is None else linear
         rows.append([contact, res[True]["n_steps"], bu.fmt_s(res[False]["elapsed"]),

@@ -3,10 +3,12 @@
 Tolerances, as measured (one coach over a 16 m span at 40 m/s, Δt = 0.004 s):
 
 * elastic elements (β = 0, γ = 1e-12: dz/dΔ = 1 − 1e-12·abs(z)/Δ_y, so z = Δ to about
-  1e-12 relative) against the linear vehicle: measured 1e-13 … 1e-11 of each history's
-  peak (the largest for the small body acceleration), asserted 1e-10;
+  1e-12 relative, z_u = 7.5e9 m) against the linear vehicle: measured 5e-15 (wheel) …
+  2.6e-12 (body acceleration, small next to the wheel's) of each history's peak, asserted
+  1e-10. A literal Δ_y = 1e9 m does not serve: the residual scale of the elements is
+  k·Δ_y (1.8e14 N), so Newton would accept its start h_{j−1} at tol = 1e-10;
 * α = 1 (the exact-linear path, one update from zero) against the linear vehicle: measured
-  below 1e-12, asserted 1e-10;
+  3e-15 … 1.4e-12, asserted 1e-10;
 * Monte Carlo (batches of 2) against per-sample runs: measured 2e-14 … 1.3e-12 of each
   history's peak, the largest for the body acceleration; the linear vehicle on the same
   track (solver="direct", no Newton) shows the same 1.3e-12: a batch's linear algebra
@@ -89,11 +91,15 @@ def test_yielding_elements_on_a_stiff_light_track_tend_to_the_crossing_on_the_de
         gaps.append(gap)
         lin = vbi.simulate(lin_base.replace(track=stiff_track(scale)), r, solver="direct", outputs=outs)
         lin_gaps.append({n: relative(lin[n], lin_ref[n]) for n in outs})
+    # measured (scale 1, 1e2, 1e4): body acceleration 1.9e-2, 6.8e-4, 2.1e-4; wheel 3.7e-2,
+    # 1.5e-3, 6.2e-4; element z 5.0e-2, 1.9e-3, 5.0e-4 (1e6 adds nothing: 2.1e-4, 6.1e-4, 4.9e-4)
     for name in ("body_bounce_acc", "Zw1", "z"):
-        assert gaps[0][name] > 5 * gaps[1][name] > 5 * gaps[2][name], (name, gaps)
-    assert gaps[2]["z"] < 2e-3 and gaps[2]["body_bounce_acc"] < 2e-3
-    # the deck's floor is the track model's, not the elements': the linear vehicle's is alike
-    assert gaps[0]["bridge_midspan"] > 3 * gaps[2]["bridge_midspan"]
+        assert gaps[0][name] > 10 * gaps[1][name] and gaps[1][name] > 2 * gaps[2][name], (name, gaps)
+    assert gaps[2]["z"] < 1e-3 and gaps[2]["body_bounce_acc"] < 1e-3
+    # the deck's floor (1.2 % from 1e2 on: the rail's bending restraint across the deck ends,
+    # which the deck without a track lacks) is the track model's, not the elements': the
+    # linear vehicle's is the same to three digits
+    assert gaps[0]["bridge_midspan"] > 5 * gaps[2]["bridge_midspan"]
     assert 0.5 < gaps[2]["bridge_midspan"] / lin_gaps[2]["bridge_midspan"] < 2
 
 
@@ -113,8 +119,9 @@ def test_monte_carlo_with_a_track_and_bouc_wen_is_the_per_sample_crossing():
             assert relative(mc.samples[name][i], one[name]) < 1e-11, (i, name)
     for name in outs:
         np.testing.assert_allclose(mc.std[name], mc.samples[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-15)
-    # the same seed draws the same statistics, another seed others
-    again = vbi.monte_carlo(p, spectrum, n_samples=4, rng=7, outputs=outs, batch_size=2, progress=False)
+    # the same seed draws the same statistics (on Dask's scheduler too), another seed others
+    again = vbi.monte_carlo(p, spectrum, n_samples=4, rng=7, outputs=outs, batch_size=2, progress=False,
+                            client="synchronous")
     other = vbi.monte_carlo(p, spectrum, n_samples=4, rng=8, outputs=outs, batch_size=2, progress=False)
     for name in outs:
         np.testing.assert_array_equal(again.std[name], mc.std[name])
