@@ -71,6 +71,41 @@ def test_elastic_elements_on_the_track_are_the_linear_vehicle(element):
                                    el.element.force(res.element_deflection[:, e], res.element_z[:, e]))
 
 
+def test_elastic_elements_with_newmark_and_on_a_train_are_the_linear_ones():
+    """Newmark (no generalised-α share of the loads) and two cars with α = 1 elements;
+    measured 7e-15 … 2.8e-12 and 3e-14 … 6.9e-13."""
+    elastic = vbi.BoucWen(beta=0.0, gamma=1e-12)
+    outs = ["bridge_midspan", "contact_force", "body_bounce_acc", "Zw1"]
+    linear = vbi.simulate(problem(coach(), rho_inf=1.0), PROFILE, outputs=outs)
+    res = vbi.simulate(problem(coach(secondary=elastic), rho_inf=1.0), PROFILE, outputs=outs)
+    for name in outs:
+        assert relative(res[name], linear[name]) < 1e-10, name
+    cars = [vbi.Train.repeat(c, 2, 30.0) for c in (coach(), coach(secondary=vbi.BoucWen(alpha=1.0)))]
+    outs = ["bridge_midspan", "car2.Zc_acc", "contact_force"]
+    linear, res = (vbi.simulate(problem(train), PROFILE, outputs=outs) for train in cars)
+    assert res.element_names[2] == "car2.secondary_front"
+    for name in outs:
+        assert relative(res[name], linear[name]) < 1e-10, name
+
+
+def test_contact_loss_with_bouc_wen_on_the_track():
+    """Untriggered, "loss" takes the linear spring's path exactly (the same Newton start and
+    updates); a large irregularity lifts wheels off the rail, and the total wheel force
+    G + F never falls below zero."""
+    base = problem(coach(secondary=vbi.BoucWen()))
+    outs = ["bridge_midspan", "contact_force", "body_bounce_acc"]
+    r = lambda x: 2.0 * PROFILE(x)  # noqa: E731
+    linear = vbi.simulate(base, r, outputs=outs)
+    loss = vbi.simulate(base.replace(contact="loss"), r, outputs=outs)
+    G = base.vehicle.axle_loads
+    assert np.min(loss["contact_force"] + G) > 0.1 * G.min()
+    for name in outs:
+        np.testing.assert_array_equal(loss[name], linear[name])
+    lifted = vbi.simulate(base.replace(contact="loss"), lambda x: 12.0 * PROFILE(x), outputs=outs)
+    total = lifted["contact_force"] + G
+    assert np.min(total) >= 0.0 and np.sum(np.any(total <= 0.0, axis=1)) > 10
+
+
 def test_yielding_elements_on_a_stiff_light_track_tend_to_the_crossing_on_the_deck():
     """The gap to the no-track Newton crossing falls with the track's stiffness until the
     track model's own floor: the continuous rail's bending restraint at the deck ends and
