@@ -65,6 +65,10 @@ def test_elastic_elements_on_the_track_are_the_linear_vehicle(element):
     assert res.newton_iterations[1:].min() >= 1  # Newton ran at every step
     for name in OUTPUTS:
         assert relative(res[name], linear[name]) < 1e-10, name
+    ds = res.to_dataset()
+    assert list(ds["element"].values) == list(res.element_names)
+    np.testing.assert_array_equal(ds["element_z"].values, res.element_z)
+    assert ds["newton_iterations"].dims == ("time",)
     # the elements' records: the force of (BW1) with each element's own stiffness
     for e, el in enumerate(p.vehicle.elements):
         np.testing.assert_allclose(res.element_force[:, e],

@@ -13,7 +13,7 @@ from .outputs import output_attributes
 from .plot import plot_history
 from .problem import Problem
 
-__all__ = ["SimulationResult", "NonlinearSimulationResult"]
+__all__ = ["SimulationResult", "NonlinearSimulationResult", "with_element_histories"]
 
 #: Outputs with one column per axle.
 PER_AXLE_OUTPUTS = ("contact_force", "wheel_unloading")
@@ -175,6 +175,42 @@ class SimulationResult:
         return plot_history(self.t, values, name, ax=ax, axle=axle, **style)
 
 
+def with_element_histories(ds, result):
+    """``ds`` with the hysteretic elements' histories and the Newton record of ``result``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :meth:`SimulationResult.to_dataset` of ``result``.
+    result : SimulationResult
+        A result with ``element_names``, ``element_deflection``, ``element_z``,
+        ``element_force`` (``([S,] n + 1, E)`` or None) and ``newton_iterations``
+        (``(n + 1,)`` or None).
+
+    Returns
+    -------
+    xarray.Dataset
+        With ``element_deflection`` (m), ``element_z`` (m) and ``element_force`` (N) over
+        ``([sample,] time, element)``, the coordinate ``element`` (the element names), and
+        ``newton_iterations`` over ``time``, those that ``result`` holds.
+    """
+    lead = ("sample",) if "sample" in ds.dims else ()
+    meaning = {"element_deflection": ("m", "deflection of the hysteretic element"),
+               "element_z": ("m", "hysteretic variable z of the element"),
+               "element_force": ("N", "spring force of the hysteretic element")}
+    if result.element_names:
+        ds = ds.assign_coords(element=("element", list(result.element_names),
+                                       {"long_name": "hysteretic element"}))
+        for name, (units, long_name) in meaning.items():
+            values = getattr(result, name)
+            if values is not None:
+                ds[name] = (lead + ("time", "element"), np.asarray(values),
+                            {"units": units, "long_name": long_name})
+    if result.newton_iterations is not None:
+        ds["newton_iterations"] = ("time", np.asarray(result.newton_iterations),
+                                   {"units": "1", "long_name": "Newton updates in the step"})
+    return ds
+
 
 @dataclass(frozen=True, repr=False)  # the short repr of SimulationResult
 class NonlinearSimulationResult(SimulationResult):
@@ -226,22 +262,7 @@ class NonlinearSimulationResult(SimulationResult):
         ImportError
             Without xarray (the optional extra ``vbi[studies]``).
         """
-        ds = super().to_dataset()
-        lead = ("sample",) if "sample" in ds.dims else ()
-        meaning = {"element_deflection": ("m", "deflection of the hysteretic element"),
-                   "element_z": ("m", "hysteretic variable z of the element"),
-                   "element_force": ("N", "spring force of the hysteretic element")}
-        if self.element_names:
-            ds = ds.assign_coords(element=("element", list(self.element_names),
-                                           {"long_name": "hysteretic element"}))
-            for name, (units, long_name) in meaning.items():
-                values = getattr(self, name)
-                if values is not None:
-                    ds[name] = (lead + ("time", "element"), np.asarray(values),
-                                {"units": units, "long_name": long_name})
-        if self.newton_iterations is not None:
-            ds["newton_iterations"] = ("time", np.asarray(self.newton_iterations),
-                                       {"units": "1", "long_name": "Newton updates in the step"})
+        ds = with_element_histories(super().to_dataset(), self)
         ds.attrs.update(newton_tol=float(self.newton_tol), newton_residual=float(self.newton_residual))
         return ds
 

@@ -65,7 +65,7 @@ from ..elements.contact import ContactLaw
 from .excitation import evaluate_profile
 from .newton import newton, raise_not_converged
 from .outputs import parse_outputs
-from .results import SimulationResult
+from .results import SimulationResult, with_element_histories
 from .static_start import static_state
 from .taps import Recorder
 from .vehicle_elements import VehicleElements, solve_elements_and_contact
@@ -103,6 +103,23 @@ class TrackSimulationResult(SimulationResult):
     element_deflection: np.ndarray | None = None
     element_z: np.ndarray | None = None
     element_force: np.ndarray | None = None
+
+    def to_dataset(self):
+        """:meth:`vbi.SimulationResult.to_dataset`; with Bouc–Wen elements, besides, their
+        histories and the Newton record (as
+        :meth:`vbi.solvers.results.NonlinearSimulationResult.to_dataset`).
+
+        Returns
+        -------
+        xarray.Dataset
+
+        Raises
+        ------
+        ImportError
+            Without xarray (the optional extra ``vbi[studies]``).
+        """
+        ds = super().to_dataset()
+        return with_element_histories(ds, self) if self.element_names else ds
 
     def _history(self) -> np.ndarray:
         if self.structure_history is None:
