@@ -75,9 +75,9 @@ def test_elastic_elements_on_the_track_are_the_linear_vehicle(element):
                                    el.element.force(res.element_deflection[:, e], res.element_z[:, e]))
 
 
-def test_elastic_elements_with_newmark_and_on_a_train_are_the_linear_ones():
-    """Newmark (no generalised-α share of the loads) and two cars with α = 1 elements;
-    measured 7e-15 … 2.8e-12 and 3e-14 … 6.9e-13."""
+def test_elastic_elements_with_newmark_on_a_train_and_in_traffic_are_the_linear_ones():
+    """Newmark (no generalised-α share of the loads), two cars and two coaches meeting
+    (one braking) with α = 1 elements; measured 7e-15 … 2.8e-12, 3e-14 … 6.9e-13 and 2e-14."""
     elastic = vbi.BoucWen(beta=0.0, gamma=1e-12)
     outs = ["bridge_midspan", "contact_force", "body_bounce_acc", "Zw1"]
     linear = vbi.simulate(problem(coach(), rho_inf=1.0), PROFILE, outputs=outs)
@@ -90,6 +90,17 @@ def test_elastic_elements_with_newmark_and_on_a_train_are_the_linear_ones():
     assert res.element_names[2] == "car2.secondary_front"
     for name in outs:
         assert relative(res[name], linear[name]) < 1e-10, name
+    outs = ["bridge_midspan", "contact_force"]
+    runs = []
+    for car in (coach(), coach(secondary=vbi.BoucWen(alpha=1.0))):
+        traffic = [vbi.Moving(car, 40.0, start=0.0),
+                   vbi.Moving(car, 30.0, start=20.0, direction=-1, acceleration=-2.0)]
+        p = vbi.Problem(traffic, DECK, contact_stiffness=2e9, dt=0.004, track=vbi.Track.ballasted(),
+                        rho_inf=0.8, duration=0.8)
+        runs.append(vbi.simulate(p, PROFILE, outputs=outs))
+    assert runs[1].element_names[2] == "veh2.secondary_front"
+    for name in outs:
+        assert relative(runs[1][name], runs[0][name]) < 1e-10, name
 
 
 def test_contact_loss_with_bouc_wen_on_the_track():
