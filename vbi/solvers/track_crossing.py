@@ -435,8 +435,12 @@ def _march(problem, excitation, n_batch, observe, gravity, tol=1e-10, max_iterat
             yd, ydd = veh.finish(y_new, y, yd, ydd)
             y = y_new
             if generalized:
-                fv_prev = -h @ part.part.Ah.T if hysteretic else np.zeros_like(y)
-                fv_prev[:, wheel] += F
+                if hysteretic:
+                    fv_prev = -h @ part.part.Ah.T
+                    fv_prev[:, wheel] += F
+                else:
+                    fv_prev = np.zeros_like(y)
+                    fv_prev[:, wheel] = F
             load = -G - F
         z_new = z_pred + load @ X
         zd, zdd = st.finish(z_new, z, zd, zdd)
