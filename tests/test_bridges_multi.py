@@ -153,7 +153,8 @@ def test_a_chain_crossing_is_the_spans_crossed_one_after_another():
         assert np.abs(res[a][:before] - ref[b][:before]).max() <= 1e-12 * scale, a
     assert not res["span2_midspan"][:before].any()
     # the comparison window is tight: once on span 2 the coach feels it
-    assert np.abs(res["Zw1_acc"][before:] - ref["Zw1_acc"][before:]).max() > 1e-3 * np.abs(ref["Zw1_acc"]).max()
+    gap = np.abs(res["Zw1_acc"][before:] - ref["Zw1_acc"][before:]).max()
+    assert gap > 1e-3 * np.abs(ref["Zw1_acc"]).max()
 
     # (b) each span alone under the chain's wheel loads
     G = p_chain.vehicle.axle_loads
@@ -359,7 +360,8 @@ def _sines(n, L=30.0):
     (dict(frequencies=[2.0, 1.0, 3.0]), "frequencies must be in ascending order"),
     (dict(frequencies=[0.0, 1.0, 3.0]), "frequencies must all be > 0 Hz"),
     (dict(mode_shapes=np.ones(3)), "mode_shapes must be a callable"),
-    (dict(mode_shapes=lambda x: np.ones(3)), r"mode_shapes must return shape \(len\(x\), n_modes\) = \(7, 3\)"),
+    (dict(mode_shapes=lambda x: np.ones(3)),
+     r"mode_shapes must return shape \(len\(x\), n_modes\) = \(7, 3\)"),
     (dict(mode_shapes=_sines(2)), r"mode_shapes must return shape .* got \(7, 2\)"),
     (dict(mode_shapes=lambda x: np.full((len(x), 3), np.nan)), "mode_shapes returned non-finite"),
     (dict(mode_shapes=lambda x: float(x)), "mode_shapes failed on a float array of 7 positions"),

@@ -92,7 +92,8 @@ def test_etdm_equals_explicit_map_equals_simulate_with_numerical_damping(model):
     iterated = simulate(p, sample, solver="iteration", outputs=outs)
     for name in outs:
         scale = np.abs(direct[name]).max()
-        np.testing.assert_allclose(stats.mean[name], smooth[name], atol=1e-9 * np.abs(smooth[name]).max() + 1e-300)
+        np.testing.assert_allclose(stats.mean[name], smooth[name],
+                                   atol=1e-9 * np.abs(smooth[name]).max() + 1e-300)
         np.testing.assert_allclose(stats.explicit_map.response(name, sample), direct[name], atol=1e-8 * scale)
         np.testing.assert_allclose(iterated[name], direct[name], atol=1e-8 * scale)
 

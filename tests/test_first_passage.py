@@ -47,7 +47,8 @@ def test_bivariate_upper_orthant_equals_scipy():
     ref = [multivariate_normal(mean=[0, 0], cov=[[1, r], [r, 1]]).cdf([-a, -b]) for a, b, r in cases]
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
     # ρ = ±1 in closed form
-    assert bivariate_normal_upper(1.0, 1.5, 1.0) == pytest.approx(0.5 * math.erfc(1.5 / math.sqrt(2)), rel=1e-15)
+    assert bivariate_normal_upper(1.0, 1.5, 1.0) == pytest.approx(0.5 * math.erfc(1.5 / math.sqrt(2)),
+                                                                  rel=1e-15)
     # V = −U: P[U > −1.5, −U > −1] = P[−1.5 < U < 1]; and P[U > −1, −U > 1.5] = 0
     assert bivariate_normal_upper(-1.5, -1.0, -1.0) == pytest.approx(
         0.5 * math.erfc(-1.5 / math.sqrt(2)) + 0.5 * math.erfc(-1.0 / math.sqrt(2)) - 1.0, rel=1e-14)
@@ -67,7 +68,8 @@ def _orthant_by_quadrature(h, k, rho):
         s = mpmath.sqrt(1 - rho**2)
         step = (k * rho if rho > 0 else h)  # where the conditional tail turns on
         points = sorted({h, max(h, step), max(h, step) + 1, max(h, step) + 6})
-        return float(mpmath.quad(lambda u: mpmath.npdf(u) * mpmath.ncdf(-(k - rho * u) / s), points + [mpmath.inf]))
+        return float(mpmath.quad(lambda u: mpmath.npdf(u) * mpmath.ncdf(-(k - rho * u) / s),
+                                 points + [mpmath.inf]))
 
 
 def test_bivariate_upper_orthant_keeps_relative_accuracy_in_the_far_tail():

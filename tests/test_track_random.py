@@ -6,8 +6,8 @@ import pytest
 
 import vbi
 from vbi.solvers.linear import march
-from vbi.solvers.taps import OutputTaps
 from vbi.solvers.outputs import parse_outputs
+from vbi.solvers.taps import OutputTaps
 from vbi.stochastic.covariance import irregularity_covariance_factor
 
 SPECTRUM = vbi.German("low", wavelengths=(1.0, 120.0))

@@ -83,7 +83,8 @@ def test_two_car_train_on_two_continuous_spans_dense_equals_marching():
     train = vbi.Train.repeat(coach, 2, car_length=30.0)
     bridge = vbi.MultiSpanBeam(spans=[24.0, 24.0], EI=2.658e11, mass_per_length=1.2e4, continuous=True,
                                n_elements_per_span=8, damping=vbi.ModalDamping(0.02))
-    p = vbi.Problem(train, bridge, speed=25.0, contact_stiffness=2.00554e9, dt=0.02, approach=10.0, taper=10.0)
+    p = vbi.Problem(train, bridge, speed=25.0, contact_stiffness=2.00554e9, dt=0.02,
+                    approach=10.0, taper=10.0)
     outs = ["span1_midspan", "span2_midspan_acc", "car1.body_bounce_acc", "car2.body_bounce", "contact_force"]
     dense = vbi.etdm(p, outputs=outs, variant="dense")
     marching = vbi.etdm(p, outputs=outs, variant="marching")

@@ -82,7 +82,6 @@ from .studies import (
                       sweep,
 )
 from .track import (
-                      Track,
                       FRA,
                       ISO8608,
                       SPECTRUM_NAMES,
@@ -92,6 +91,7 @@ from .track import (
                       IrregularitySamples,
                       Spectrum,
                       TabulatedSpectrum,
+                      Track,
                       spectrum_from_name,
 )
 from .units import kmh
@@ -135,7 +135,8 @@ __all__ = [
     "Spectrum", "German", "FRA", "ChineseHSR", "ISO8608", "TabulatedSpectrum",
     "spectrum_from_name", "SPECTRUM_NAMES",
     "Track",
-    "etdm", "monte_carlo", "draw_samples", "pem", "stationary_std", "explicit_map", "ExplicitMap", "etdm_memory_estimate",
+    "etdm", "monte_carlo", "draw_samples", "pem", "stationary_std", "explicit_map", "ExplicitMap",
+    "etdm_memory_estimate",
     "Statistics",
     "BoucWen", "gaussian_linearization", "HystereticSystem", "bouc_wen_oscillator",
     "stationary_linearization", "nonstationary_linearization", "simulate_white_noise",

@@ -58,7 +58,8 @@ import numpy as np
 from .._frozen import Immutable
 from .._validation import integer_at_least
 
-__all__ = ["Bridge", "ModalBasis", "QUANTITIES", "check_quantity", "en1991_max_frequency", "MAX_FREQUENCY_RULES"]
+__all__ = ["Bridge", "ModalBasis", "QUANTITIES", "check_quantity", "en1991_max_frequency",
+           "MAX_FREQUENCY_RULES"]
 
 #: what ``modal_values(x, n_modes, quantity)`` may give, with its unit (per unit modal coordinate
 #: times q in m·√kg): the deflection w, the slope θ = w′, the bending moment M = EI w″ (sagging

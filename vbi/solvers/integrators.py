@@ -200,7 +200,8 @@ class Newmark:
             if self._block:
                 nb, b = self.M.shape[0] // self._block, self._block
                 idx = np.arange(nb)
-                self._Pblocks = tuple(P.reshape(nb, b, nb, b)[idx, :, idx, :] for P in (self._Py, self._Pv, self._Pa))
+                self._Pblocks = tuple(P.reshape(nb, b, nb, b)[idx, :, idx, :]
+                                      for P in (self._Py, self._Pv, self._Pa))
 
     @classmethod
     def generalized_alpha(cls, M, C, K, dt: float, rho_inf: float = 1.0) -> Newmark:

@@ -29,10 +29,10 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from types import MappingProxyType
 
 from .output_spec import OutputSpec
 from .track_structure import parse_track_output
-from types import MappingProxyType
 
 __all__ = ["OutputSpec", "parse_outputs", "parse_output", "default_outputs", "output_names", "split_suffix",
            "OUTPUT_SUFFIXES",

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .outputs import OutputSpec
-from .track_structure import STRUCTURE_KINDS
 from .problem import Problem
+from .track_structure import STRUCTURE_KINDS
 
 __all__ = ["OutputTaps", "Recorder"]
 

@@ -44,7 +44,8 @@ from .train import Train
 
 __all__ = ["VehicleModel", "vehicle_model", "RAIL_VEHICLE_ALIASES",
            "derive_vehicle", "VehicleDerivation", "VEHICLE_DOFS", "MODELS", "energy_matrices",
-           "VehicleBuilder", "VehicleEquations", "KINEMATICS", "rail_vehicle_builder", "rail_vehicle_equations",
+           "VehicleBuilder", "VehicleEquations", "KINEMATICS", "rail_vehicle_builder",
+           "rail_vehicle_equations",
            "quarter_car", "half_car", "two_axle_truck", "three_axle_truck", "road_vehicle_equations",
            "tyre_stiffness", "ROAD_VEHICLES", "ROAD_VEHICLE_DEFAULTS",
            "Train",

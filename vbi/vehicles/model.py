@@ -250,7 +250,8 @@ def _check_elements(elements, n_dof: int) -> tuple[HystereticElement, ...]:
     try:
         elements = tuple(elements)
     except TypeError:
-        raise ValueError(f"elements must be a sequence of HystereticElement, got {type(elements).__name__}") from None
+        raise ValueError(f"elements must be a sequence of HystereticElement, "
+                         f"got {type(elements).__name__}") from None
     for i, e in enumerate(elements):
         if not isinstance(e, HystereticElement):
             raise ValueError(f"elements[{i}] must be a HystereticElement, got {type(e).__name__}")
