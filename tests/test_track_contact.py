@@ -7,6 +7,7 @@ import pytest
 from threadpoolctl import threadpool_limits
 
 import vbi
+from vbi.solvers.crossing import CrossingModel
 from vbi.solvers.linear import march
 from vbi.solvers.outputs import parse_outputs
 from vbi.solvers.taps import OutputTaps
@@ -149,6 +150,48 @@ def test_what_the_rigid_contact_refuses():
     with warnings.catch_warnings():
         warnings.simplefilter("error", vbi.ResolutionWarning)
         no_track.replace(rho_inf=0.9)
+    # the engines that need a contact spring refuse it before any work, naming solver='direct'
+    # (before: deep in ContactLaw, "contact must be one of ('linear', 'loss', 'hertz')",
+    # for Monte Carlo after the first batch was drawn)
+    for solver in ("iteration", "newton"):
+        with pytest.raises(ValueError, match=f"simulate: contact='rigid' is solved by solver='direct'.*"
+                                             f"{solver}"):
+            vbi.simulate(no_track, PROFILE, solver=solver)
+        with pytest.raises(ValueError, match="monte_carlo: contact='rigid' is solved by solver='direct'"):
+            vbi.monte_carlo(no_track, vbi.German("low"), n_samples=2, solver=solver, rng=0)
+    with pytest.raises(ValueError, match="contact='rigid' has no contact spring.*solver='direct'"):
+        vbi.reduced_monte_carlo(no_track, vbi.German("low"), n_samples=2, rng=0)
+    with pytest.raises(ValueError, match="contact='rigid' has no contact spring"):
+        CrossingModel(no_track)
+
+
+def test_a_rigid_contact_without_a_taper_warns_and_why():
+    """Without a taper the rigid tie imposes r(x) on the wheel at once: a velocity jump.
+
+    Measured (the paper's simplified vehicle, Δt = 0.01 s, rho_inf = 0.8, a track-quality
+    profile): max abs(F) over the first 5 steps 6.0e6 N with taper = 0, 2.3e6 N with an
+    approach of 20 m alone (the field continues over it), 94 N with approach = taper = 20 m.
+    """
+    def first_steps(**kw):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", vbi.ResolutionWarning)
+            problem = vbi.paper_problem("simplified", dt=0.01, contact="rigid", rho_inf=0.8, **kw)
+        named = [w for w in caught
+                 if issubclass(w.category, vbi.ResolutionWarning) and "taper=" in str(w.message)]
+        F = vbi.simulate(problem, PROFILE, outputs=["contact_force"])["contact_force"]
+        return len(named), float(np.max(np.abs(F[:6])))
+
+    warned, jump = first_steps()
+    assert warned == 1 and jump > 1e6
+    warned, jump = first_steps(approach=20.0)
+    assert warned == 1 and jump > 1e6  # an approach alone does not help
+    warned, smooth = first_steps(approach=20.0, taper=20.0)
+    assert warned == 0 and smooth < 1e3
+    # the spring contact warns for no taper only through the start's ringing (unresolved_outputs)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", vbi.ResolutionWarning)
+        vbi.paper_problem("simplified", dt=0.01, rho_inf=0.8)
+    assert not [w for w in caught if "taper=" in str(w.message)]
 
 
 # ------------------------------------------------------------------ "loss" and "hertz" with a track

@@ -38,7 +38,7 @@ from .results import SimulationResult
 from .taps import Recorder
 from .track_crossing import simulate_track
 
-__all__ = ["simulate", "SOLVERS", "Engine", "check_engine_options", "check_profile"]
+__all__ = ["simulate", "SOLVERS", "Engine", "check_engine_options", "check_profile", "check_rigid_solver"]
 
 
 @dataclass(frozen=True)
@@ -86,6 +86,40 @@ def check_engine_options(door: str, engines, engine: str, given: dict, word: str
                             f"{word}={' or '.join(repr(t) for t in takers)}); remove it or choose "
                             f"that {word}")
     return {key: (default if given.get(key) is None else given[key]) for key, default in accepted.items()}
+
+
+def check_rigid_solver(door: str, problem: Problem, solver: str) -> None:
+    """Refuse an engine that cannot solve a rigid contact (``contact="rigid"``), before any work.
+
+    The rigid tie has no contact spring: the whole-process iteration's vehicle sweep rides
+    on the springs, and the Newton crossing of the deck (:mod:`vbi.solvers.crossing`)
+    solves the springs' laws. With a track ``solver="newton"`` on a linear problem is the
+    track's direct solver, which solves the rigid tie, so only the deck's is refused.
+
+    Parameters
+    ----------
+    door : str
+        The front door calling (``"simulate"``, ``"monte_carlo"``), for the message.
+    problem : Problem
+        The problem; nothing is checked unless ``problem.contact == "rigid"``.
+    solver : str
+        The engine chosen, one of :data:`SOLVERS`.
+
+    Raises
+    ------
+    ValueError
+        For ``contact="rigid"`` with ``solver="iteration"``, or with ``solver="newton"``
+        and no track; the message names ``solver='direct'`` (the default for a rigid contact).
+    """
+    if problem.contact != "rigid":
+        return
+    if solver == "iteration":
+        raise ValueError(f"{door}: contact='rigid' is solved by solver='direct' (the default then), not by "
+                         f"the whole-process iteration, whose vehicle sweep rides on contact springs")
+    if solver == "newton" and problem.track is None:
+        raise ValueError(f"{door}: contact='rigid' is solved by solver='direct' (the default then), not by "
+                         f"solver='newton', whose Newton crossing solves the laws of contact springs "
+                         f"(a rigid contact is linear and has none)")
 
 
 def check_profile(door: str, irregularity) -> None:
@@ -163,7 +197,8 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
         nearest valid one), or a spectrum where a profile is expected.
     ValueError
         A bad problem, profile, output name or option value; a linear solver for a
-        nonlinear problem.
+        nonlinear problem; for ``contact="rigid"``, ``solver="iteration"`` or (without a
+        track) ``solver="newton"`` (:func:`check_rigid_solver`: use ``solver="direct"``).
 
     Examples
     --------
@@ -183,12 +218,10 @@ def simulate(problem: Problem, irregularity: Callable | np.ndarray | None = None
                   else "direct" if (problem.has_contact_damping or problem.track is not None
                                     or problem.contact == "rigid")
                   else "iteration")
-    if problem.contact == "rigid" and solver == "iteration":
-        raise ValueError("contact='rigid' is solved by solver='direct' (the default then), not by the "
-                         "whole-process iteration, whose vehicle sweep rides on contact springs")
     if problem.has_contact_damping and solver != "direct":
         raise ValueError(f"contact_damping (tyre damping) is solved by solver='direct', not {solver!r}")
     choice("solver", solver, tuple(SOLVERS))
+    check_rigid_solver("simulate", problem, solver)
     if problem.is_nonlinear and not SOLVERS[solver].nonlinear:
         why = "Bouc–Wen vehicle elements" if getattr(problem.vehicle, "elements", ()) else \
             f"contact={problem.contact!r}"

@@ -134,11 +134,16 @@ class CrossingModel:
     Raises
     ------
     ValueError
-        For a problem of moving loads (a nonlinear crossing needs wheels), or with a track
-        (its wheels act on the rail: :func:`vbi.simulate` runs the track engine).
+        For a problem of moving loads (a nonlinear crossing needs wheels), with a track
+        (its wheels act on the rail: :func:`vbi.simulate` runs the track engine), or with
+        ``contact="rigid"`` (no spring: ``solver="direct"`` solves it).
     """
 
     def __init__(self, problem: Problem):
+        if problem.contact == "rigid":
+            raise ValueError("contact='rigid' has no contact spring for this Newton crossing to solve: "
+                             "a rigid contact is linear, solved by vbi.simulate and vbi.monte_carlo with "
+                             "solver='direct' (their default for it)")
         if problem.moving_loads:
             raise ValueError("a nonlinear crossing needs a vehicle with wheels, not moving loads")
         if problem.track is not None:

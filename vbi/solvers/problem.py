@@ -73,6 +73,10 @@ class ResolutionWarning(UserWarning):
       a resolved band and a clean start. The warning names how many there are so that
       ``max_frequency=`` (:class:`Problem`) or a smaller Δt can remove them.
 
+    :class:`Problem` itself warns for a rigid contact (``contact="rigid"``) integrated
+    without high-frequency dissipation (``rho_inf = 1``), and for one without a taper
+    (``taper = 0``), whose wheel starts with a jump in velocity.
+
     Parameters
     ----------
     message : str
@@ -160,9 +164,14 @@ class Problem(Immutable):
         with a track) plus r(x) exactly, the limit k → ∞ of "linear" (``contact_stiffness``
         is then unused). With a track the spring (or the rigid tie) is between wheel and
         rail. "rigid" is linear: :func:`vbi.simulate` (``solver="direct"``, its default
-        then), marching ETDM, PEM and :func:`vbi.monte_carlo` solve it; the whole-process
-        iteration and the explicit map (dense ETDM) need a spring and refuse it. "loss"
-        and "hertz" are solved by Newton's method in every step, with or without a track.
+        then), marching and dense ETDM (the explicit map with compliance 0), PEM and
+        :func:`vbi.monte_carlo` (``solver="direct"``) solve it; the whole-process iteration
+        (its vehicle sweep rides on the springs), ``solver="newton"``,
+        :func:`vbi.reduced_monte_carlo` and :func:`vbi.stationary_std` refuse it. A rigid
+        tie imposes the irregularity on the wheel, so every problem with ``contact="rigid"``
+        and ``taper = 0`` warns (:class:`ResolutionWarning`, naming ``taper=``): the wheel
+        would start with a jump in velocity. "loss" and "hertz" are solved by Newton's
+        method in every step, with or without a track.
     acceleration : float
         Constant acceleration of the one vehicle along its travel, m/s² (negative:
         braking): ``x_i(t) = v t + a t²/2 − approach − d_i``. A vehicle that would stop
@@ -318,6 +327,13 @@ class Problem(Immutable):
                 "leaves its alternating (period 2 dt) error undamped, so contact forces, wheel unloading, "
                 "wheel and rail accelerations and the rail under the wheels are not meaningful (body and "
                 "deck responses are); use rho_inf <= 0.9", ResolutionWarning, stacklevel=3)
+        if self.contact == "rigid" and self.taper == 0:
+            warnings.warn(
+                "contact='rigid' without a taper (taper = 0): the rigid tie imposes the irregularity on the "
+                "wheel from the first step, so the wheel starts with a jump in velocity and the contact "
+                "forces, wheel unloading and wheel and rail accelerations of the first steps are dominated "
+                "by it (MN for a rail vehicle, against N with a taper); ramp the irregularity in with "
+                "taper= (m, e.g. taper=20.0 with approach=20.0)", ResolutionWarning, stacklevel=3)
         self.track = check_track(track, self)  #: the track between wheel and deck, or None
         self.start = choice("start", start, ("zero", "static"))
         if self.start == "static" and self.is_nonlinear and self.track is None:

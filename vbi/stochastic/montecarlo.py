@@ -24,7 +24,7 @@ import numpy as np
 from .._deprecation import legacy_call
 from .._parallel import TaskError, check_client, run_tasks
 from .._validation import choice, integer_at_least
-from ..solvers.coupled import SOLVERS, check_engine_options, simulate
+from ..solvers.coupled import SOLVERS, check_engine_options, check_rigid_solver, simulate
 from ..solvers.excitation import evaluate_profile
 from ..solvers.outputs import parse_outputs
 from ..solvers.problem import Problem
@@ -313,7 +313,9 @@ def monte_carlo(problem: Problem, irregularity=None, *,
         A solver option the solver does not take, or an unknown keyword (naming the
         nearest valid one), before any sample runs.
     ValueError
-        Bad input.
+        Bad input; a solver that cannot solve the problem (``contact="rigid"`` with
+        ``solver="iteration"``, or with ``solver="newton"`` and no track: use
+        ``solver="direct"``), before any sample is drawn.
 
     Examples
     --------
@@ -336,6 +338,7 @@ def monte_carlo(problem: Problem, irregularity=None, *,
                                     or problem.contact == "rigid")
                   else "iteration")
     choice("solver", solver, tuple(SOLVERS))
+    check_rigid_solver("monte_carlo", problem, solver)
     check_engine_options("monte_carlo", SOLVERS, solver, solver_options,
                          valid=tuple(inspect.signature(monte_carlo).parameters))
     client = check_client(client)

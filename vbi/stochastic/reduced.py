@@ -90,8 +90,9 @@ class ReducedCrossing:
     Raises
     ------
     ValueError
-        If ``problem`` is not a Problem, is a problem of moving loads or has tyre damping,
-        an output is unknown, or ``max_memory`` is not > 0.
+        If ``problem`` is not a Problem, is a problem of moving loads, has tyre damping or
+        ``contact="rigid"`` (no spring for the Newton crossing), an output is unknown, or
+        ``max_memory`` is not > 0.
     NotImplementedError
         For a problem with a track or with ``start="static"``.
     """
@@ -314,7 +315,9 @@ def reduced_monte_carlo(problem: Problem, irregularity=None, *, n_samples: int =
     ValueError
         If ``problem`` is not a Problem, ``n_samples`` < 2, ``batch_size`` < 1, ``tol`` is
         not > 0, ``max_iterations`` < 1, an output is unknown, or the problem is one the
-        reduced crossing refuses (:class:`ReducedCrossing`); all before any sample is drawn.
+        reduced crossing refuses (:class:`ReducedCrossing`; among them ``contact="rigid"``,
+        which :func:`vbi.monte_carlo` solves with ``solver="direct"``); all before any
+        sample is drawn.
     NotImplementedError
         For a problem with a track or with ``start="static"``.
     NewtonConvergenceError
