@@ -111,10 +111,15 @@ def test_reduced_monte_carlo_of_a_train_equals_brute_force_sample_by_sample():
     bf = vbi.monte_carlo(problem, progress=False, **kw)
     rd = vbi.reduced_monte_carlo(problem, **kw)
     assert rd.info["pseudo_forces_per_step"] == 4  # two secondary suspensions per car
+    # Both solve the same discrete equations with Newton to tol = 1e-11 (scaled residual);
+    # Newton's last, quadratic update leaves each far below that, so the gap is rounding:
+    # measured 4e-14 (body acceleration) … 1.1e-13 (contact force) of each sample's peak,
+    # 1.3e-14 … 8.6e-14 of the std's peak. 1e-10 of the peak (10 tol) still holds if one
+    # run stops an iteration earlier than the other, and is a thousand times the measurement.
     for name in outs:
         scale = np.max(np.abs(bf.samples[name]))
-        assert np.max(np.abs(rd.samples[name] - bf.samples[name])) < 1e-8 * scale, name
-        assert np.max(np.abs(rd.std[name] - bf.std[name])) < 1e-8 * np.max(bf.std[name]), name
+        assert np.max(np.abs(rd.samples[name] - bf.samples[name])) < 1e-10 * scale, name
+        assert np.max(np.abs(rd.std[name] - bf.std[name])) < 1e-10 * np.max(bf.std[name]), name
 
 
 def test_reduced_monte_carlo_is_reproducible_from_its_seed():
@@ -186,8 +191,9 @@ def test_reduced_crossing_without_hysteretic_elements_equals_the_direct_solvers(
         assert np.max(np.abs(b[name] - a[name])) < 1e-10 * np.max(np.abs(a[name])), name
 
 
-def test_newton_solver_series_and_lapack_solve_the_same_systems():
-    """(I − diag(d) 𝒦_jj) x = b: the Neumann series where ρ < 0.1 and LAPACK beyond."""
+def test_newton_solver_series_and_lapack_solve_the_same_systems(monkeypatch):
+    """(I − diag(d) 𝒦_jj) x = b: the Neumann series of ceil(−17/log10 ρ) terms where that
+    is at most 12 (ρ ≤ 10^(−17/12) ≈ 0.038), LAPACK beyond; which one ran is counted."""
     problem = CASES["generalized_alpha"]()
     march = LocalForceMarch(problem)
     j = problem.n_steps // 2
@@ -196,7 +202,16 @@ def test_newton_solver_series_and_lapack_solve_the_same_systems():
     rng = np.random.default_rng(0)
     b = rng.normal(size=(5, march.m))
     solve = march.newton_solver(j)
-    for rho in (0.0, 1e-3, 0.05, 0.5, 3.0):  # the last two by LAPACK
-        d = rng.uniform(-1, 1, (5, march.m)) * rho / rows.max()
-        ref = np.linalg.solve(np.eye(march.m) - d[:, :, None] * Kjj[None], b[..., None])[..., 0]
-        np.testing.assert_allclose(solve(d, b), ref, rtol=0, atol=1e-14 * np.abs(ref).max())
+    lapack = np.linalg.solve
+    calls = []
+    monkeypatch.setattr(np.linalg, "solve", lambda *a: calls.append(1) or lapack(*a))
+    # ρ: 0 (no term), 1e-3 (6 terms), 0.035 (12 terms), 0.05 (13 > 12: LAPACK), 0.5, 3 (LAPACK)
+    for rho, by_lapack in ((0.0, False), (1e-3, False), (0.035, False), (0.05, True), (0.5, True),
+                           (3.0, True)):
+        d = rng.uniform(-1, 1, (5, march.m))
+        d *= rho / np.max(np.abs(d) * rows) if rho else 0.0  # ρ exactly
+        ref = lapack(np.eye(march.m) - d[:, :, None] * Kjj[None], b[..., None])[..., 0]
+        calls.clear()
+        x = solve(d, b)
+        assert len(calls) == (1 if by_lapack else 0), rho
+        np.testing.assert_allclose(x, ref, rtol=0, atol=1e-14 * np.abs(ref).max())

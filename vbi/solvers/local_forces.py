@@ -119,14 +119,17 @@ class LocalForceMarch:
         laws' tangent stiffness, so their product is usually far below 1: the Neumann series
         ``x = Σ_k (diag(d) 𝒦_jj)^k b`` is then summed with as many terms as bring its bound
         ρ^k (ρ = max over samples and rows of ``abs(d_a)·Σ_b abs(𝒦_jj[a, b])``) below 1e-17,
-        at most ``max_terms``; otherwise (ρ > 0.1) the systems are solved by LAPACK.
+        ``k = ceil(−17/log10 ρ)``, if that is at most ``max_terms``: that is for
+        ρ ≤ 10^(−17/max_terms), with the default 12 terms ρ ≤ 10^(−17/12) ≈ 0.038 (6 terms at
+        ρ = 1e-3, 12 from ρ ≈ 0.028 on); beyond, the systems are solved by LAPACK
+        (``numpy.linalg.solve``).
 
         Parameters
         ----------
         j : int
             The step, 1 … n.
         max_terms : int
-            Most terms of the series before LAPACK is used instead.
+            Most terms of the series; LAPACK is used where ρ > 10^(−17/max_terms).
 
         Returns
         -------
