@@ -316,6 +316,24 @@ def test_static_start_under_hertz_is_the_hertzian_equilibrium():
     assert 0 < np.max(np.abs(s.contact_force - linear.contact_force)) < 1e-2 * COACH.axle_loads.min()
 
 
+def test_the_hertzian_static_start_reports_non_convergence():
+    """A three-axle truck (statically indeterminate: F₀ ≠ 0, 105 N on 1e5 N axles) needs two
+    Newton updates (the first changes F by 7e-9 of G, the second by round-off); stopped
+    after one, the static start refuses instead of returning the unconverged state."""
+    from vbi.solvers.static_start import static_state
+
+    problem = vbi.Problem(vbi.three_axle_truck(), DECK, speed=20.0, dt=0.004, approach=4.0, taper=4.0,
+                          track=TRACK, start="static", contact="hertz")
+    s = static_state(problem)
+    assert np.max(np.abs(s.contact_force)) > 10.0  # a real redistribution, not round-off
+    with pytest.raises(ValueError, match=r"did not converge for the problem of 'three axle truck'.*after 1 "
+                                         r"updates.*above tol = 1e-12"):
+        static_state(problem, max_iterations=1)
+    assert np.array_equal(static_state(problem, max_iterations=2).contact_force, s.contact_force)
+    with pytest.raises(ValueError, match="max_iterations"):
+        static_state(problem, max_iterations=0)
+
+
 # ------------------------------------------------------------------ traffic on the track
 def two_way_traffic(**kw):
     """Two quarter cars meeting over a 4 m span on the track, the second braking."""

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.linalg import splu
 
+from .._validation import integer_at_least, positive
 from ..elements.contact import ContactLaw
 from ..vehicles.moving_loads import MovingLoads
 
@@ -78,8 +79,32 @@ def _structure_flexibility(problem):
     return X, (lambda z: phi @ z)
 
 
-def static_state(problem) -> StaticState:
-    """The static equilibrium of ``problem`` at t_0 under the axle loads (see the module notes)."""
+def static_state(problem, tol: float = 1e-12, max_iterations: int = 50) -> StaticState:
+    """The static equilibrium of ``problem`` at t_0 under the axle loads (see the module notes).
+
+    Parameters
+    ----------
+    problem : Problem
+        The crossing (any contact law; with or without a track).
+    tol : float
+        ``contact="hertz"`` only: Newton's method stops when its update of every contact
+        force is below ``tol`` times the axle load, ``max abs(ΔF)/G < tol``.
+    max_iterations : int
+        ``contact="hertz"`` only: Newton updates allowed.
+
+    Returns
+    -------
+    StaticState
+
+    Raises
+    ------
+    ValueError
+        Under ``contact="loss"`` or ``"hertz"``, if a wheel carries no load in the
+        equilibrium; under ``"hertz"``, if Newton's method has not reached ``tol`` after
+        ``max_iterations`` updates (the message names the problem and the last update).
+    """
+    tol = positive("tol", tol)
+    max_iterations = integer_at_least("max_iterations", max_iterations, 1)
     G = np.asarray(problem.vehicle.axle_loads, dtype=float)
     X, contact = _structure_flexibility(problem)
     D = np.column_stack([contact(X[:, b]) for b in range(X.shape[1])])  # (na, na)
@@ -99,7 +124,7 @@ def static_state(problem) -> StaticState:
         sol = np.linalg.lstsq(A, b, rcond=None)[0]
         residual = float(np.linalg.norm(A @ sol - b) / max(np.linalg.norm(b), 1e-300))
     if problem.contact in ("loss", "hertz"):
-        sol, residual = _nonlinear_contact(problem, A, b, sol, n, G)
+        sol, residual = _nonlinear_contact(problem, A, b, sol, n, G, tol, max_iterations)
     y, F = sol[:n], sol[n:]
     return StaticState(vehicle=y, contact_force=F, structure=X @ (-G - F), residual=residual)
 
@@ -123,6 +148,7 @@ def _nonlinear_contact(problem, A, b, sol, n, G, tol=1e-12, max_iterations=50):
     delta0, C_H = law.delta0, law.C_H
     linear_rows = A[n:, n:] - np.diag(1.0 / k)  # L_vᵀ y + D F: the rest of the contact rows
     sol = sol.copy()
+    converged, change = False, np.inf
     for _ in range(max_iterations):
         F = sol[n:]
         if np.any(G + F <= 0):
@@ -134,12 +160,20 @@ def _nonlinear_contact(problem, A, b, sol, n, G, tol=1e-12, max_iterations=50):
         J[n:, n:] = linear_rows + np.diag((2.0 / 3.0) * (G + F) ** (-1.0 / 3.0) / C_H ** (2.0 / 3.0))
         step = np.linalg.lstsq(J, -R, rcond=None)[0]
         sol += step
-        if np.max(np.abs(step[n:]) / G) < tol:
+        change = float(np.max(np.abs(step[n:]) / G))
+        if change < tol:
+            converged = True
             break
     F = sol[n:]
     if np.any(G + F <= 0):
         raise ValueError("contact='hertz': the static Newton iteration left a wheel without load; no static "
                          "start found")
+    if not converged:
+        raise ValueError(f"contact='hertz', start='static': the static Newton iteration did not converge "
+                         f"for the problem of {problem.vehicle.name!r} on {problem.bridge!r}"
+                         f"{' with a track' if problem.track is not None else ''}: after {max_iterations} "
+                         f"updates the last changed a contact force by {change:.3g} of its axle load, "
+                         f"above tol = {tol:g}; no static start found (start='zero' runs)")
     delta = (np.maximum(G + F, 0.0) / C_H) ** (2.0 / 3.0) - delta0
     R = A @ sol - b
     R[n:] += delta - F / k
