@@ -175,7 +175,9 @@ def test_a_sweep_point_plots_as_its_statistics_do(stored):
     for name, axle in (("bridge_midspan", None), ("contact_force", 2)):
         mine = vbi.studies.plot_sweep_point(ds, name, speed=35.0, model="conventional", axle=axle)
         theirs = ref.plot(name, axle=axle)
-        for a, b in zip(mine.get_lines(), theirs.get_lines()):
+        lines_a, lines_b = mine.get_lines(), theirs.get_lines()
+        assert len(lines_a) == len(lines_b) > 0
+        for a, b in zip(lines_a, lines_b):
             np.testing.assert_array_equal(a.get_xydata(), b.get_xydata())  # the same curve
         (band_a,), (band_b,) = mine.collections, theirs.collections
         np.testing.assert_array_equal(band_a.get_paths()[0].vertices, band_b.get_paths()[0].vertices)
@@ -187,3 +189,9 @@ def test_a_sweep_point_plots_as_its_statistics_do(stored):
         vbi.studies.plot_sweep_point(ds, "bridge_midspan", speed=35.0)
     with pytest.raises(ValueError, match=r"\['velocity'\] are not grid dimensions"):
         vbi.studies.plot_sweep_point(ds, "bridge_midspan", velocity=35.0, model="conventional")
+    # a value off the grid: the grid's values, not xarray's KeyError with its method= hint
+    with pytest.raises(ValueError, match=r"speed=36.0 is not a point of the sweep's grid .* "
+                                         r"speed takes the values \[20.0, 35.0\]"):
+        vbi.studies.plot_sweep_point(ds, "bridge_midspan", speed=36.0, model="conventional")
+    with pytest.raises(ValueError, match=r"model='compact' .* model takes the values \['simplified'"):
+        vbi.studies.plot_sweep_point(ds, "bridge_midspan", speed=35.0, model="compact")

@@ -47,8 +47,9 @@ def plot_sweep_point(ds, name: str, *, k: float = 3.0, axle: int | None = None, 
     KeyError
         ``name`` is not an output of the sweep (the outputs are listed).
     ValueError
-        A ``point`` name that is not a grid dimension, or a selection that leaves more than
-        one point (the remaining dimensions are named); ``k`` not a number >= 0.
+        A ``point`` name that is not a grid dimension, a value that is not on the grid (the
+        grid's values are listed), or a selection that leaves more than one point (the
+        remaining dimensions are named); ``k`` not a number >= 0.
     """
     mean, std = f"{name}_mean", f"{name}_std"
     if mean not in ds.data_vars or std not in ds.data_vars:
@@ -58,6 +59,12 @@ def plot_sweep_point(ds, name: str, *, k: float = 3.0, axle: int | None = None, 
     unknown = sorted(set(point) - set(grid_dims))
     if unknown:
         raise ValueError(f"{unknown} are not grid dimensions of the sweep; grid dimensions: {grid_dims}")
+    for d, value in point.items():
+        grid = ds[d].values.tolist()
+        missing = [v for v in np.atleast_1d(value).tolist() if not any(v == g for g in grid)]
+        if missing:
+            raise ValueError(f"{d}={value!r} is not a point of the sweep's grid (selected exactly); "
+                             f"{d} takes the values {grid}")
     left = [d for d in grid_dims if d not in point and ds.sizes[d] > 1]
     if left:
         raise ValueError(f"select one point: give a value for {left} (e.g. {left[0]}="
