@@ -474,10 +474,16 @@ def test_tyre_damping_on_the_track_is_the_monolithic_time_varying_system(rho_inf
 
 
 def test_tyre_damping_on_the_track_in_the_random_methods():
-    """Marching ETDM, PEM and Monte Carlo with a tyre dashpot on the track. Measured: PEM
-    (256 frequencies) within 0.13 … 0.76 % of ETDM's peak std; Monte Carlo with 400 samples
-    within 7.5 % (RMS 3.3 %, the standard error 3.5 %); the dashpot changes the contact
-    force std by 31 %."""
+    """Marching ETDM, PEM and Monte Carlo with a tyre dashpot on the track.
+
+    * PEM (256 frequencies) within 1.5 % of ETDM's peak std (measured 0.13 … 0.76 %);
+    * the dashpot matters: it changes the contact force std by more than 10 % (measured 31 %);
+    * Monte Carlo with 4 samples is the std of direct runs over the same samples (drawn
+      with their slopes, which the dashpot needs) to 1e-9: the engine, not the statistics;
+    * Monte Carlo with N = 400 samples (0.8 s) against ETDM: a sample std's standard error
+      is SE = 1/√(2(N − 1)) = 3.5 %; every instant where std > 5 % of its peak within 4.5 SE,
+      the RMS over them within 2 SE (measured with rng=8: max 3.1 SE, RMS 1.0 … 1.4 SE).
+    """
     beam = vbi.Beam(6.0, 3e9, 6e3, n_elements=6, damping=0.02)
     problem = vbi.Problem(vbi.quarter_car(), beam, speed=30.0, contact_stiffness=2.0e8, dt=0.004,
                           approach=1.5, taper=1.5, track=TRACK, contact_damping=5e4, rho_inf=0.8)
@@ -496,6 +502,15 @@ def test_tyre_damping_on_the_track_in_the_random_methods():
     runs = vbi.simulate(problem, r, outputs=outputs, profile_slope=slope)
     for name in outputs:
         np.testing.assert_allclose(mc.std[name], runs[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-15)
+    n = 400
+    mc = vbi.monte_carlo(problem, spectrum, n_samples=n, rng=8, outputs=outputs, progress=False)
+    se = 1 / np.sqrt(2 * (n - 1))
+    for name in outputs:
+        ref = etdm.std[name]
+        sel = ref > 0.05 * ref.max()
+        ratio = mc.std[name][sel] / ref[sel] - 1
+        assert np.max(np.abs(ratio)) < 4.5 * se, name
+        assert np.sqrt(np.mean(ratio**2)) < 2 * se, name
 
 
 def test_engines_that_put_the_wheels_on_the_deck_refuse_a_track():
