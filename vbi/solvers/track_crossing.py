@@ -211,18 +211,45 @@ def march_track(problem, excitation: Callable[[int], np.ndarray], n_batch: int, 
                 rate: Callable[[int], np.ndarray] | None = None) -> np.ndarray:
     """The direct solver with a track, marching a batch step by step.
 
-    Same interface as :func:`vbi.solvers.coupled.march`: ``excitation(j)`` gives the
-    (windowed) irregularity at the contact points at t_j, ``(n_batch, n_axles)``;
-    ``observe(j, (y, ẏ, ÿ), (z, ż, z̈), F)`` is called at j = 0 … n, z the structure's
-    states (track DOFs, then the bridge's modal coordinates). ``tol`` and
-    ``max_iterations``: Newton's method of ``contact="loss"`` and ``"hertz"`` (the scaled
-    residual ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`). ``rate(j)``:
-    with contact damping, the rate of the windowed irregularity at the contact points,
-    d r̃/dt (m/s), ``(n_batch, n_axles)`` (see :func:`_damped_forces`).
+    Same interface as :func:`vbi.solvers.linear.march`; the wheels act on the rail, and
+    the structure's states z are the track DOFs, then the bridge's modal coordinates.
 
-    Returns the Newton updates used at each step, ``(n + 1,)`` int (zeros for the linear
-    and rigid contacts). ValueError for a nonlinear contact law without gravity (its
-    laws are defined about the static axle loads), and for contact damping without ``rate``.
+    Parameters
+    ----------
+    problem : Problem
+        A problem with a track (``problem.track`` not None).
+    excitation : callable j → (n_batch, n_axles) array
+        The (windowed) irregularity at the contact points at t_j, m, j = 1 … n.
+    n_batch : int
+        Number of independent excitations advanced together (samples, or the columns of
+        a covariance factor), >= 1.
+    observe : callable (j, (y, ẏ, ÿ), (z, ż, z̈), F) → None
+        Called at j = 0 … n with the batch's states: vehicle DOFs ``(n_batch, n_dof)``,
+        structure states ``(n_batch, n_structure)``, contact forces ``(n_batch, n_axles)`` N.
+    gravity : bool
+        Include the axle loads G (False: the response to r alone, as ETDM's random part
+        needs; refused for a nonlinear contact law).
+    tol : float
+        ``contact="loss"`` and ``"hertz"``: Newton's tolerance on the scaled residual
+        ``max abs(F − F_law(δ))/G``, as in :mod:`vbi.solvers.crossing`.
+    max_iterations : int
+        ``contact="loss"`` and ``"hertz"``: Newton updates allowed per step.
+    rate : callable j → (n_batch, n_axles) array, optional
+        With contact damping: the rate of the windowed irregularity at the contact
+        points, d r̃/dt, m/s (see :func:`_damped_forces`).
+
+    Returns
+    -------
+    (n + 1,) ndarray of int
+        The Newton updates used at each step (zeros for the linear and rigid contacts).
+
+    Raises
+    ------
+    ValueError
+        For a nonlinear contact law without gravity (its laws are defined about the
+        static axle loads), and for contact damping without ``rate``.
+    vbi.NewtonConvergenceError
+        If Newton's method does not reach ``tol`` within ``max_iterations`` at some step.
     """
     if problem.has_contact_damping and rate is None:
         raise ValueError("contact damping needs the rate of the irregularity at the contact points")
@@ -352,15 +379,46 @@ def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, 
                    max_iterations: int = 50, rate_values: np.ndarray | None = None) -> TrackSimulationResult:
     """:func:`vbi.simulate` for a problem with a track, by the direct solver.
 
-    ``solver`` is "direct" for the linear and rigid contacts and "newton" (the same
-    direct solver, with Newton's method on the contact forces in every step; ``tol``,
-    ``max_iterations``) for "loss" and "hertz"; "newton" on a linear problem is the
-    direct solver. The whole-process iteration is refused (ValueError): it converges
-    only when the structure under the wheels is much stiffer than the contact springs,
-    and a track (1e8 N/m under an axle against a 2e9 N/m contact spring) is twenty
-    times softer. ``rate_values``: with contact damping, the rate of the windowed
-    irregularity at the contact points, ``([S,] n + 1, n_axles)`` m/s, as
-    :func:`vbi.simulate` computes it.
+    The whole-process iteration is refused: it converges only when the structure under
+    the wheels is much stiffer than the contact springs, and a track (1e8 N/m under an
+    axle against a 2e9 N/m contact spring) is twenty times softer.
+
+    Parameters
+    ----------
+    problem : Problem
+        A problem with a track.
+    profile : None, callable or array_like
+        The irregularity, as for :func:`vbi.solvers.excitation.evaluate_profile`: None
+        (smooth), ``r(x)`` in m of x in m (a leading sample axis runs a batch), or its
+        values at the contact points, ``([S,] n + 1, n_axles)`` m.
+    solver : {"direct", "newton"}
+        "direct" for the linear and rigid contacts; "newton" (the same direct solver,
+        with Newton's method on the contact forces in every step) for "loss" and
+        "hertz"; "newton" on a linear problem is the direct solver.
+    outputs : iterable of str, optional
+        Response names (:mod:`vbi.solvers.outputs`); default
+        :func:`vbi.solvers.default_outputs`.
+    tol : float
+        Newton's tolerance on the scaled residuals (``solver="newton"``).
+    max_iterations : int
+        Newton updates allowed per step (``solver="newton"``).
+    rate_values : ndarray, optional
+        With contact damping: the rate of the windowed irregularity at the contact
+        points, ``([S,] n + 1, n_axles)`` m/s, as :func:`vbi.simulate` computes it.
+
+    Returns
+    -------
+    TrackSimulationResult
+        The histories; for a single (unbatched) run also the structure's states;
+        ``newton_iterations`` per step for a nonlinear contact (else None).
+
+    Raises
+    ------
+    ValueError
+        For ``solver`` other than "direct" and "newton", a nonlinear contact law with
+        ``solver="direct"``, an unknown output or a wrongly shaped profile.
+    vbi.NewtonConvergenceError
+        If Newton's method does not converge at some step.
     """
     if solver not in ("direct", "newton"):
         raise ValueError(f"solver={solver!r}: with a track only solver='direct' runs (or 'newton' for "

@@ -226,7 +226,7 @@ def marching_etdm(problem: Problem, irregularity, specs: tuple[OutputSpec, ...],
     are marched with :func:`march_moments`; ``mean_profile`` (a deterministic E(r)) is run
     through the same solver. ``start`` is the ``time.perf_counter()`` of the call (for
     ``Statistics.elapsed``). ``progress``: a bar over the columns (:func:`march_moments`).
-    ``Statistics.elapsed``). ``compression_rtol`` compresses the quadrature's columns
+    ``compression_rtol`` compresses the quadrature's columns
     (:mod:`vbi.stochastic.compressed`): every variance is then lowered by at most
     ``info["dropped_covariance"]`` times the squared norm of its row of the explicit map;
     that path also marches with the nonzero contact blocks only (equal to rounding).
