@@ -143,7 +143,7 @@ class CrossingModel:
         if problem.contact == "rigid":
             raise ValueError("contact='rigid' has no contact spring for this Newton crossing to solve: "
                              "a rigid contact is linear, solved by vbi.simulate and vbi.monte_carlo with "
-                             "solver='direct' (their default for it)")
+                             "solver='direct' (their default for it) and by vbi.etdm and vbi.pem")
         if problem.moving_loads:
             raise ValueError("a nonlinear crossing needs a vehicle with wheels, not moving loads")
         if problem.track is not None:
