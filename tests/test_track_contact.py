@@ -187,6 +187,14 @@ def test_a_rigid_contact_without_a_taper_warns_and_why():
     assert warned == 1 and jump > 1e6  # an approach alone does not help
     warned, smooth = first_steps(approach=20.0, taper=20.0)
     assert warned == 0 and smooth < 1e3
+    # Monte Carlo's unwindowed mean (an internal problem without the taper) does not warn
+    tapered = vbi.paper_problem("simplified", dt=0.01, contact="rigid", rho_inf=0.8, approach=20.0,
+                                taper=20.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", vbi.ResolutionWarning)
+        vbi.monte_carlo(tapered, n_samples=2, rng=0, outputs=["contact_force"], progress=False,
+                        mean_profile=lambda x: 1e-3 * np.sin(x))
+    assert not [w for w in caught if "taper=" in str(w.message)]
     # the spring contact warns for no taper only through the start's ringing (unresolved_outputs)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", vbi.ResolutionWarning)

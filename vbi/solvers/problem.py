@@ -166,7 +166,7 @@ class Problem(Immutable):
         rail. "rigid" is linear: :func:`vbi.simulate` (``solver="direct"``, its default
         then), marching and dense ETDM (the explicit map with compliance 0), PEM and
         :func:`vbi.monte_carlo` (``solver="direct"``) solve it; the whole-process iteration
-        (its vehicle sweep rides on the springs), ``solver="newton"``,
+        (its vehicle sweep rides on the springs), ``solver="newton"`` without a track,
         :func:`vbi.reduced_monte_carlo` and :func:`vbi.stationary_std` refuse it. A rigid
         tie imposes the irregularity on the wheel, so every problem with ``contact="rigid"``
         and ``taper = 0`` warns (:class:`ResolutionWarning`, naming ``taper=``): the wheel

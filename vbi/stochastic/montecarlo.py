@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import inspect
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -27,7 +28,7 @@ from .._validation import choice, integer_at_least
 from ..solvers.coupled import SOLVERS, check_engine_options, check_rigid_solver, simulate
 from ..solvers.excitation import evaluate_profile
 from ..solvers.outputs import parse_outputs
-from ..solvers.problem import Problem
+from ..solvers.problem import Problem, ResolutionWarning
 from ..track.irregularity import DEFAULT_N_FREQUENCIES, Irregularity
 from ..track.registry import as_spectrum
 from ..track.spectra import band_max
@@ -345,7 +346,11 @@ def monte_carlo(problem: Problem, irregularity=None, *,
     specs = parse_outputs(problem, outputs)
     names = [s.name for s in specs]
     problem.check_resolution(band_max(irregularity), stacklevel=4)  # the user, past legacy_call
-    mean_r = 0.0 if mean_profile is None else evaluate_profile(problem.replace(taper=0.0), mean_profile)
+    mean_r = 0.0
+    if mean_profile is not None:
+        with warnings.catch_warnings():  # the unwindowed mean; not the user's problem (rigid, no taper)
+            warnings.simplefilter("ignore", ResolutionWarning)
+            mean_r = evaluate_profile(problem.replace(taper=0.0), mean_profile)
     sizes = [min(batch_size, n_samples - i) for i in range(0, n_samples, batch_size)]
     seed = rng
     seeds, entropy = batch_seeds(seed, len(sizes))
