@@ -129,7 +129,8 @@ class Problem(Immutable):
         law ("linear", "rigid", "loss", "hertz"), ``contact_damping``, several vehicles
         and an acceleration are supported, by :func:`vbi.simulate` and
         :func:`vbi.monte_carlo` (``solver="direct"``, or ``"newton"`` for "loss" and
-        "hertz"), and for the linear ones marching ETDM and PEM; Bouc–Wen vehicle
+        "hertz"), and for the linear ones ("linear", "rigid") marching and dense ETDM and
+        PEM; Bouc–Wen vehicle
         elements are not yet (NotImplementedError).
     start : {"zero", "static"}
         "zero" (default): the paper's zero initial state with every load at t_0 zero.
