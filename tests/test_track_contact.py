@@ -7,6 +7,7 @@ import pytest
 from threadpoolctl import threadpool_limits
 
 import vbi
+from vbi.solvers.crossing import CrossingModel
 from vbi.solvers.linear import march
 from vbi.solvers.outputs import parse_outputs
 from vbi.solvers.taps import OutputTaps
@@ -149,6 +150,56 @@ def test_what_the_rigid_contact_refuses():
     with warnings.catch_warnings():
         warnings.simplefilter("error", vbi.ResolutionWarning)
         no_track.replace(rho_inf=0.9)
+    # the engines that need a contact spring refuse it before any work, naming solver='direct'
+    # (before: deep in ContactLaw, "contact must be one of ('linear', 'loss', 'hertz')",
+    # for Monte Carlo after the first batch was drawn)
+    for solver in ("iteration", "newton"):
+        with pytest.raises(ValueError, match=f"simulate: contact='rigid' is solved by solver='direct'.*"
+                                             f"{solver}"):
+            vbi.simulate(no_track, PROFILE, solver=solver)
+        with pytest.raises(ValueError, match="monte_carlo: contact='rigid' is solved by solver='direct'"):
+            vbi.monte_carlo(no_track, vbi.German("low"), n_samples=2, solver=solver, rng=0)
+    with pytest.raises(ValueError, match="contact='rigid' has no contact spring.*solver='direct'"):
+        vbi.reduced_monte_carlo(no_track, vbi.German("low"), n_samples=2, rng=0)
+    with pytest.raises(ValueError, match="contact='rigid' has no contact spring"):
+        CrossingModel(no_track)
+
+
+def test_a_rigid_contact_without_a_taper_warns_and_why():
+    """Without a taper the rigid tie imposes r(x) on the wheel at once: a velocity jump.
+
+    Measured (the paper's simplified vehicle, Δt = 0.01 s, rho_inf = 0.8, a track-quality
+    profile): max abs(F) over the first 5 steps 6.0e6 N with taper = 0, 2.3e6 N with an
+    approach of 20 m alone (the field continues over it), 94 N with approach = taper = 20 m.
+    """
+    def first_steps(**kw):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", vbi.ResolutionWarning)
+            problem = vbi.paper_problem("simplified", dt=0.01, contact="rigid", rho_inf=0.8, **kw)
+        named = [w for w in caught
+                 if issubclass(w.category, vbi.ResolutionWarning) and "taper=" in str(w.message)]
+        F = vbi.simulate(problem, PROFILE, outputs=["contact_force"])["contact_force"]
+        return len(named), float(np.max(np.abs(F[:6])))
+
+    warned, jump = first_steps()
+    assert warned == 1 and jump > 1e6
+    warned, jump = first_steps(approach=20.0)
+    assert warned == 1 and jump > 1e6  # an approach alone does not help
+    warned, smooth = first_steps(approach=20.0, taper=20.0)
+    assert warned == 0 and smooth < 1e3
+    # Monte Carlo's unwindowed mean (an internal problem without the taper) does not warn
+    tapered = vbi.paper_problem("simplified", dt=0.01, contact="rigid", rho_inf=0.8, approach=20.0,
+                                taper=20.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", vbi.ResolutionWarning)
+        vbi.monte_carlo(tapered, n_samples=2, rng=0, outputs=["contact_force"], progress=False,
+                        mean_profile=lambda x: 1e-3 * np.sin(x))
+    assert not [w for w in caught if "taper=" in str(w.message)]
+    # the spring contact warns for no taper only through the start's ringing (unresolved_outputs)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", vbi.ResolutionWarning)
+        vbi.paper_problem("simplified", dt=0.01, rho_inf=0.8)
+    assert not [w for w in caught if "taper=" in str(w.message)]
 
 
 # ------------------------------------------------------------------ "loss" and "hertz" with a track
@@ -271,6 +322,24 @@ def test_static_start_under_hertz_is_the_hertzian_equilibrium():
     linear = static_state(coach_problem())
     assert s.residual < 1e-8 and linear.residual < 1e-8  # round-off (measured 1.4e-10, 2.0e-10)
     assert 0 < np.max(np.abs(s.contact_force - linear.contact_force)) < 1e-2 * COACH.axle_loads.min()
+
+
+def test_the_hertzian_static_start_reports_non_convergence():
+    """A three-axle truck (statically indeterminate: F₀ ≠ 0, 105 N on 1e5 N axles) needs two
+    Newton updates (the first changes F by 7e-9 of G, the second by round-off); stopped
+    after one, the static start refuses instead of returning the unconverged state."""
+    from vbi.solvers.static_start import static_state
+
+    problem = vbi.Problem(vbi.three_axle_truck(), DECK, speed=20.0, dt=0.004, approach=4.0, taper=4.0,
+                          track=TRACK, start="static", contact="hertz")
+    s = static_state(problem)
+    assert np.max(np.abs(s.contact_force)) > 10.0  # a real redistribution, not round-off
+    with pytest.raises(ValueError, match=r"did not converge for the problem of 'three axle truck'.*after 1 "
+                                         r"updates.*above tol = 1e-12"):
+        static_state(problem, max_iterations=1)
+    assert np.array_equal(static_state(problem, max_iterations=2).contact_force, s.contact_force)
+    with pytest.raises(ValueError, match="max_iterations"):
+        static_state(problem, max_iterations=0)
 
 
 # ------------------------------------------------------------------ traffic on the track
@@ -413,10 +482,16 @@ def test_tyre_damping_on_the_track_is_the_monolithic_time_varying_system(rho_inf
 
 
 def test_tyre_damping_on_the_track_in_the_random_methods():
-    """Marching ETDM, PEM and Monte Carlo with a tyre dashpot on the track. Measured: PEM
-    (256 frequencies) within 0.13 … 0.76 % of ETDM's peak std; Monte Carlo with 400 samples
-    within 7.5 % (RMS 3.3 %, the standard error 3.5 %); the dashpot changes the contact
-    force std by 31 %."""
+    """Marching ETDM, PEM and Monte Carlo with a tyre dashpot on the track.
+
+    * PEM (256 frequencies) within 1.5 % of ETDM's peak std (measured 0.13 … 0.76 %);
+    * the dashpot matters: it changes the contact force std by more than 10 % (measured 31 %);
+    * Monte Carlo with 4 samples is the std of direct runs over the same samples (drawn
+      with their slopes, which the dashpot needs) to 1e-9: the engine, not the statistics;
+    * Monte Carlo with N = 400 samples (0.8 s) against ETDM: a sample std's standard error
+      is SE = 1/√(2(N − 1)) = 3.5 %; every instant where std > 5 % of its peak within 4.5 SE,
+      the RMS over them within 2 SE (measured with rng=8: max 3.1 SE, RMS 1.0 … 1.4 SE).
+    """
     beam = vbi.Beam(6.0, 3e9, 6e3, n_elements=6, damping=0.02)
     problem = vbi.Problem(vbi.quarter_car(), beam, speed=30.0, contact_stiffness=2.0e8, dt=0.004,
                           approach=1.5, taper=1.5, track=TRACK, contact_damping=5e4, rho_inf=0.8)
@@ -435,6 +510,15 @@ def test_tyre_damping_on_the_track_in_the_random_methods():
     runs = vbi.simulate(problem, r, outputs=outputs, profile_slope=slope)
     for name in outputs:
         np.testing.assert_allclose(mc.std[name], runs[name].std(axis=0, ddof=1), rtol=1e-9, atol=1e-15)
+    n = 400
+    mc = vbi.monte_carlo(problem, spectrum, n_samples=n, rng=8, outputs=outputs, progress=False)
+    se = 1 / np.sqrt(2 * (n - 1))
+    for name in outputs:
+        ref = etdm.std[name]
+        sel = ref > 0.05 * ref.max()
+        ratio = mc.std[name][sel] / ref[sel] - 1
+        assert np.max(np.abs(ratio)) < 4.5 * se, name
+        assert np.sqrt(np.mean(ratio**2)) < 2 * se, name
 
 
 def test_engines_that_put_the_wheels_on_the_deck_refuse_a_track():

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import inspect
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -24,10 +25,10 @@ import numpy as np
 from .._deprecation import legacy_call
 from .._parallel import TaskError, check_client, run_tasks
 from .._validation import choice, integer_at_least
-from ..solvers.coupled import SOLVERS, check_engine_options, simulate
+from ..solvers.coupled import SOLVERS, check_engine_options, check_rigid_solver, simulate
 from ..solvers.excitation import evaluate_profile
 from ..solvers.outputs import parse_outputs
-from ..solvers.problem import Problem
+from ..solvers.problem import Problem, ResolutionWarning
 from ..track.irregularity import DEFAULT_N_FREQUENCIES, Irregularity
 from ..track.registry import as_spectrum
 from ..track.spectra import band_max
@@ -336,7 +337,9 @@ def monte_carlo(problem: Problem, irregularity=None, *,
         A solver option the solver does not take, or an unknown keyword (naming the
         nearest valid one), before any sample runs.
     ValueError
-        Bad input.
+        Bad input; a solver that cannot solve the problem (``contact="rigid"`` with
+        ``solver="iteration"``, or with ``solver="newton"`` and no track: use
+        ``solver="direct"``), before any sample is drawn.
 
     Examples
     --------
@@ -359,13 +362,18 @@ def monte_carlo(problem: Problem, irregularity=None, *,
                                     or problem.contact == "rigid")
                   else "iteration")
     choice("solver", solver, tuple(SOLVERS))
+    check_rigid_solver("monte_carlo", problem, solver)
     check_engine_options("monte_carlo", SOLVERS, solver, solver_options,
                          valid=tuple(inspect.signature(monte_carlo).parameters))
     client = check_client(client)
     specs = parse_outputs(problem, outputs)
     names = [s.name for s in specs]
     problem.check_resolution(band_max(irregularity), stacklevel=4)  # the user, past legacy_call
-    mean_r = 0.0 if mean_profile is None else evaluate_profile(problem.replace(taper=0.0), mean_profile)
+    mean_r = 0.0
+    if mean_profile is not None:
+        with warnings.catch_warnings():  # the unwindowed mean; not the user's problem (rigid, no taper)
+            warnings.simplefilter("ignore", ResolutionWarning)
+            mean_r = evaluate_profile(problem.replace(taper=0.0), mean_profile)
     sizes = [min(batch_size, n_samples - i) for i in range(0, n_samples, batch_size)]
     seed = rng
     seeds, entropy = batch_seeds(seed, len(sizes))
