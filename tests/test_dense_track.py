@@ -168,3 +168,12 @@ def test_dense_with_rigid_contact_equals_marching(with_track):
         assert np.max(np.abs(d.std[name] - m.std[name])) <= 1e-8 * peak, name
         scale = np.abs(m.mean[name]).max()
         np.testing.assert_allclose(d.mean[name], m.mean[name], rtol=0, atol=1e-10 * scale)
+
+
+def test_the_explicit_map_refuses_a_nonlinear_problem():
+    """A map F = A r + B exists for linear problems only: a nonlinear contact law (with or
+    without a track) or Bouc–Wen elements are refused before anything is built."""
+    with pytest.raises(ValueError, match="contact='loss'"):
+        vbi.explicit_map(coach_on_track(contact="loss"))
+    with pytest.raises(ValueError, match="Bouc–Wen"):
+        vbi.explicit_map(vbi.paper_problem("simplified", dt=0.1, secondary=vbi.BoucWen()))

@@ -265,8 +265,12 @@ def test_reduced_with_alpha_one_is_the_explicit_map():
     emap = vbi.explicit_map(lin, OUTS)
     r = samples(3)(lin.axle_positions)
     b = ReducedCrossing(p1, OUTS).simulate(r)
+    # the bound is rounding: measured 8.5e-11 (body_pitch_acc) one way, but the explicit map
+    # itself moves by 2.9e-10 there between one and two BLAS threads (Δt = 0.05 s does not
+    # resolve the pitch acceleration, which amplifies round-off), so it depends on what ran
+    # before in the process: 1e-9, three times that
     for name in OUTS:
-        assert rel(b[name], emap.response(name, r)) < 1e-10, name
+        assert rel(b[name], emap.response(name, r)) < 1e-9, name
 
 
 def test_monte_carlo_of_a_nonlinear_problem_equals_reduced_monte_carlo():

@@ -455,8 +455,8 @@ def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
     Raises
     ------
     ValueError
-        If ``problem`` is not a Problem, an output is unknown, or the map would need more
-        memory than allowed.
+        If ``problem`` is not a Problem or is nonlinear (Bouc–Wen elements, contact "loss"
+        or "hertz"), an output is unknown, or the map would need more memory than allowed.
 
     Examples
     --------
@@ -468,6 +468,11 @@ def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
     """
     if not isinstance(problem, Problem):
         raise ValueError(f"problem must be a vbi.Problem, got {type(problem).__name__}")
+    if problem.is_nonlinear:
+        raise ValueError(f"explicit_map is the map of a linear problem; this one has "
+                         f"{'Bouc–Wen elements' if problem.vehicle.elements else f'contact={problem.contact!r}'}: "
+                         f"use contact='linear' or 'rigid' and a linear vehicle (vbi.linear_vehicle), or "
+                         f"vbi.etdm(..., linearization='gaussian') for the equivalent linearisation")
     specs = parse_outputs(problem, outputs)
     check_memory(problem, len(specs), max_memory)
     return ExplicitMap(problem, specs)
