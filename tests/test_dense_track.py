@@ -3,11 +3,9 @@ covariance of the definition, marching ETDM, the smooth crossing and Monte Carlo
 
 import numpy as np
 import pytest
+from definition import map_by_definition
 
 import vbi
-from vbi.solvers.linear import march
-from vbi.solvers.outputs import parse_outputs
-from vbi.solvers.taps import OutputTaps
 from vbi.stochastic.covariance import irregularity_covariance_factor
 
 SPECTRUM = vbi.German("low", wavelengths=(4.0, 120.0))  # v·Ω_max·Δt = 1.26 < π/2
@@ -33,34 +31,6 @@ def dense(problem):
     # rank_rtol 1e-14: the default 1e-12 drops pivots of cov(r) that move the contact-force
     # std by up to ~3e-8 of its peak (measured on a quarter car on this track)
     return vbi.etdm(problem, SPECTRUM, outputs=OUTPUTS, variant="dense", rank_rtol=1e-14)
-
-
-def map_by_definition(problem, names):
-    """Each output's map from r̃ (t_1 … t_n, every axle) by the track engine itself: one unit
-    irregularity per (t_p, axle b), all marched as one batch. name → (n + 1, N) or
-    (n + 1, n_axles, N)."""
-    n, na = problem.n_steps, problem.vehicle.n_axles
-    specs = parse_outputs(problem, names)
-    taps = OutputTaps(problem, specs)
-    history = {s.name: [] for s in specs}
-
-    def observe(j, vehicle, structure, F):
-        for name, value in taps(vehicle, structure, F).items():
-            history[name].append(np.array(value))
-
-    unit = np.zeros((n * na, na))
-
-    def excitation(j):
-        unit[:] = 0.0
-        unit[(j - 1) * na + np.arange(na), np.arange(na)] = 1.0
-        return unit
-
-    march(problem, excitation, n * na, observe, gravity=False)
-    out = {}
-    for name in names:
-        A = np.stack(history[name])
-        out[name] = A.transpose(0, 2, 1) if A.ndim == 3 else A
-    return out
 
 
 def test_dense_with_a_track_equals_the_covariance_of_the_definition(problem, dense):

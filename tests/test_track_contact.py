@@ -4,14 +4,12 @@ import warnings
 
 import numpy as np
 import pytest
+from definition import std_by_definition
 from threadpoolctl import threadpool_limits
 
 import vbi
 from vbi.solvers.crossing import CrossingModel
 from vbi.solvers.linear import march
-from vbi.solvers.outputs import parse_outputs
-from vbi.solvers.taps import OutputTaps
-from vbi.stochastic.covariance import irregularity_covariance_factor
 from vbi.stochastic.montecarlo import batch_irregularity, batch_seeds
 
 TRACK = vbi.Track.ballasted()
@@ -96,27 +94,9 @@ def test_rigid_contact_random_methods_agree():
     outputs = ["bridge_midspan", "contact_force", "rail@3.3_acc", "z_s_acc"]
     etdm = vbi.etdm(problem, spectrum, outputs=outputs)
     assert etdm.info["method"] == "marching"
-    n, na = problem.n_steps, problem.vehicle.n_axles
-    U = irregularity_covariance_factor(problem, spectrum, rtol=1e-14)
-    taps = OutputTaps(problem, parse_outputs(problem, outputs))
-    history = {name: [] for name in outputs}
-
-    def observe(j, vehicle, structure, F):
-        for name, value in taps(vehicle, structure, F).items():
-            history[name].append(np.array(value))
-
-    unit = np.zeros((n * na, na))
-
-    def excitation(j):
-        unit[:] = 0.0
-        unit[(j - 1) * na + np.arange(na), np.arange(na)] = 1.0
-        return unit
-
-    march(problem, excitation, n * na, observe, gravity=False)
+    reference = std_by_definition(problem, spectrum, outputs)
     for name in outputs:
-        A = np.stack(history[name])
-        A = A.transpose(0, 2, 1) if A.ndim == 3 else A
-        std = np.sqrt(((A @ U) ** 2).sum(axis=-1))
+        std = reference[name]
         assert np.max(np.abs(std - etdm.std[name])) < 1e-8 * np.max(etdm.std[name]), name
     pem = vbi.pem(problem, spectrum, outputs=outputs, n_frequencies=256)
     for name in outputs:

@@ -3,12 +3,9 @@ Monte Carlo and PEM."""
 
 import numpy as np
 import pytest
+from definition import std_by_definition
 
 import vbi
-from vbi.solvers.linear import march
-from vbi.solvers.outputs import parse_outputs
-from vbi.solvers.taps import OutputTaps
-from vbi.stochastic.covariance import irregularity_covariance_factor
 
 SPECTRUM = vbi.German("low", wavelengths=(1.0, 120.0))
 OUTPUTS = ["bridge_midspan", "contact_force", "rail@3.3_acc", "sleeper@-0.6", "z_s_acc"]
@@ -31,29 +28,9 @@ def test_marching_etdm_with_a_track_equals_the_covariance_of_the_definition(prob
     """cov(r̃) assembled from R_W (pivoted Cholesky) pushed through the explicit map of the
     track crossing, built column by column from unit irregularities at every (t_j, axle)."""
     assert etdm.info["method"] == "marching"
-    n, na = problem.n_steps, problem.vehicle.n_axles
-    U = irregularity_covariance_factor(problem, SPECTRUM, rtol=1e-14)  # (n·na, q)
-    specs = parse_outputs(problem, OUTPUTS)
-    taps = OutputTaps(problem, specs)
-    history = {s.name: [] for s in specs}
-
-    def observe(j, vehicle, structure, F):
-        for name, value in taps(vehicle, structure, F).items():
-            history[name].append(np.array(value))
-
-    unit = np.zeros((n * na, na))
-
-    def excitation(j):
-        unit[:] = 0.0
-        unit[(j - 1) * na + np.arange(na), np.arange(na)] = 1.0
-        return unit
-
-    march(problem, excitation, n * na, observe, gravity=False)
+    reference = std_by_definition(problem, SPECTRUM, OUTPUTS)
     for name in OUTPUTS:
-        A = np.stack(history[name])  # (n + 1, N) — the map from r̃ to the output
-        if A.ndim == 3:
-            A = A.transpose(0, 2, 1)
-        std = np.sqrt(((A @ U) ** 2).sum(axis=-1))
+        std = reference[name]
         err = np.max(np.abs(std - etdm.std[name])) / np.max(etdm.std[name])
         assert err < 1e-8, name  # measured 2e-12 … 6e-10
 
