@@ -164,12 +164,13 @@ def test_flat_api_names_exist():
 
 
 def test_import_vbi_defers_the_heavy_optional_parts():
-    """``import vbi`` loads SymPy, tqdm, scipy.special, xarray and Dask only when first used
+    """``import vbi`` loads SymPy, tqdm, SciPy, xarray, Dask and matplotlib only when first used
     (issue: ``import vbi`` ≤ 0.5 s; its time is measured in benchmarks, not here)."""
     import subprocess
     import sys
 
-    deferred = ["sympy", "tqdm", "scipy.special", "xarray", "dask", "matplotlib", "scipy.signal"]
+    deferred = ["sympy", "tqdm", "scipy.special", "scipy.linalg", "scipy.sparse", "xarray", "dask",
+                "matplotlib", "scipy.signal"]
     code = ("import sys, vbi; print(' '.join(m for m in %r if m in sys.modules))" % deferred)
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert loaded.stdout.split() == []

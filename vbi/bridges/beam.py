@@ -27,8 +27,8 @@ from collections.abc import Callable, Sequence
 from functools import cached_property
 
 import numpy as np
-import scipy.linalg as sla
 
+from .._lazy import LazyModule
 from .._memo import ArrayMemo
 from .._validation import integer_at_least, positive
 from .damping import ModalDamping, Rayleigh, damping_spec
@@ -36,11 +36,18 @@ from .finite_element import FiniteElementBeam, section_values
 from .hermite import hermite_element_matrices, hermite_shape_functions
 from .supports import Support, check_supports
 
+sla = LazyModule("scipy.linalg")  # imported on first use: import vbi stays light
+
 __all__ = ["Beam", "Rayleigh"]
 
 #: ``scipy.linalg.eigh(K, M)`` kept for the last beams seen: a beam built again with the same
 #: matrices (a new Problem of the same bridge) reuses its eigenvectors, bit for bit
-_generalized_eigh = ArrayMemo(sla.eigh, maxsize=16)
+def _eigh(*args, **kwargs):
+    """``scipy.linalg.eigh`` (SciPy's linear algebra imported here, on first use)."""
+    return sla.eigh(*args, **kwargs)
+
+
+_generalized_eigh = ArrayMemo(_eigh, maxsize=16)
 
 _ON_GRID = 1e-9  # a support this many element lengths from a node of the uniform mesh is on it
 

@@ -27,13 +27,15 @@ from functools import cached_property
 from numbers import Integral, Real
 
 import numpy as np
-import scipy.linalg as sla
 
+from .._lazy import LazyModule
 from .._validation import finite_array, integer_at_least, positive
 from .base import check_quantity
 from .beam import Beam
 from .damping import ModalDamping, Rayleigh, damping_spec
 from .finite_element import FiniteElementBeam
+
+sla = LazyModule("scipy.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["MultiSpanBeam"]
 

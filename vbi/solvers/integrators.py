@@ -39,9 +39,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 
+from .._lazy import LazyModule
 from .._validation import positive
+
+sla = LazyModule("scipy.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["NewmarkCoefficients", "Newmark", "generalized_alpha", "check_scheme",
            "recursion_matrices", "amplification_matrices"]

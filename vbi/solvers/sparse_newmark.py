@@ -25,12 +25,15 @@ complement, so that a solve costs two banded sweeps and a few small dense produc
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
-from scipy.linalg.lapack import dpbtrs as _pbtrs
-from scipy.sparse.linalg import splu
 
+from .._lazy import LazyModule
 from .integrators import Newmark, NewmarkCoefficients, check_scheme, generalized_alpha
+
+# SciPy's linear algebra, imported on first use: import vbi stays light
+sla = LazyModule("scipy.linalg")
+lapack = LazyModule("scipy.linalg.lapack")
+sp = LazyModule("scipy.sparse")
+spla = LazyModule("scipy.sparse.linalg")
 
 __all__ = ["SparseNewmark", "BandedSchur"]
 
@@ -73,7 +76,7 @@ class BandedSchur:
             self._RS = sla.cho_factor(S)
 
     def _solve_banded(self, b):
-        x, info = _pbtrs(self._RA, b, lower=0)
+        x, info = lapack.dpbtrs(self._RA, b, lower=0)
         if info:
             raise ValueError(f"banded Cholesky solve failed (LAPACK pbtrs info = {info})")
         return x
@@ -129,7 +132,7 @@ class SparseNewmark(Newmark):
         sf = self.alpha_f / (1 - self.alpha_f)
         qm = self.alpha_m / (1 - self.alpha_f)
         self.Khat = (self.K + rm * a0 * self.M + a3 * self.C).tocsc()
-        self._lu = splu(self.Khat) if banded is None else BandedSchur(self.Khat, banded)
+        self._lu = spla.splu(self.Khat) if banded is None else BandedSchur(self.Khat, banded)
         Sy = rm * a0 * self.M + a3 * self.C - sf * self.K
         Sv = rm * a1 * self.M + (a4 - sf) * self.C
         Sa = (rm * a2 - qm) * self.M + a5 * self.C
@@ -186,7 +189,7 @@ class SparseNewmark(Newmark):
     def initial_acceleration(self, f0, y0, v0) -> np.ndarray:
         """``M⁻¹ (f_0 − C v_0 − K y_0)``: the acceleration of the equation of motion at t_0."""
         r0 = np.asarray(f0, dtype=float) - (self.C @ np.asarray(v0).T).T - (self.K @ np.asarray(y0).T).T
-        lu = splu(self.M.tocsc())
+        lu = spla.splu(self.M.tocsc())
         if r0.ndim == 1:
             return lu.solve(r0)
         flat = r0.reshape(-1, r0.shape[-1])

@@ -32,11 +32,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse.linalg import splu
 
+from .._lazy import LazyModule
 from .._validation import integer_at_least, positive
 from ..elements.contact import ContactLaw
 from ..vehicles.moving_loads import MovingLoads
+
+spla = LazyModule("scipy.sparse.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["StaticState", "static_state", "static_initial_states"]
 
@@ -71,7 +73,7 @@ def _structure_flexibility(problem):
     if problem.track is not None:
         structure = problem.track_structure
         B = structure.contact_columns(0)  # (n_s, na)
-        X = splu(structure.K.tocsc()).solve(np.asarray(B.todense()))
+        X = spla.splu(structure.K.tocsc()).solve(np.asarray(B.todense()))
         return X, (lambda z: B.T @ z)
     phi = problem.contact_modes[0]  # (na, n_modes)
     omega, _ = problem.modal

@@ -58,9 +58,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 from threadpoolctl import threadpool_limits
 
+from .._lazy import LazyModule
 from ..elements.contact import ContactLaw
 from .excitation import evaluate_profile
 from .newton import newton, raise_not_converged
@@ -69,6 +69,8 @@ from .results import SimulationResult, with_element_histories
 from .static_start import static_state
 from .taps import Recorder
 from .vehicle_elements import VehicleElements, solve_elements_and_contact
+
+sp = LazyModule("scipy.sparse")  # imported on first use: import vbi stays light
 
 __all__ = ["march_track", "simulate_track", "TrackSimulationResult"]
 

@@ -25,11 +25,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse.linalg import spsolve
 
+from .._lazy import LazyModule
 from .._validation import finite_array, nonnegative, positive
 from ..track.assembly import TrackModel, assemble_track, end_length
 from ..track.structure import Track
+
+spla = LazyModule("scipy.sparse.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["MovingLoadResponse", "moving_load_response"]
 
@@ -111,7 +113,7 @@ def moving_load_response(track: Track, load: float, speed: float, dt: float, tra
         return f
 
     f_prev = force(0)
-    y = spsolve(model.K.tocsc(), f_prev)  # static equilibrium at t = 0 …
+    y = spla.spsolve(model.K.tocsc(), f_prev)  # static equilibrium at t = 0 …
     vel = np.zeros_like(y)  # … at rest
     acc = np.zeros_like(y)
     under = np.empty(n + 1)

@@ -35,12 +35,14 @@ import math
 from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
 
+from .._lazy import LazyModule
 from ..track.assembly import TrackModel, assemble_track, end_length
 from ..track.structure import Track
 from .output_spec import OutputSpec
 from .sparse_newmark import SparseNewmark
+
+sp = LazyModule("scipy.sparse")  # imported on first use: import vbi stays light
 
 __all__ = ["Track", "TrackStructure", "TRACK_OUTPUT_KINDS", "STRUCTURE_KINDS", "parse_track_output",
            "check_track"]

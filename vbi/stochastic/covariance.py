@@ -16,11 +16,13 @@ ETDM). Two factors exist:
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dpstrf
 
+from .._lazy import LazyModule
 from .._memo import ArrayMemo
 from ..solvers.problem import Problem
 from .compressed import CompressedColumns
+
+lapack = LazyModule("scipy.linalg.lapack")  # imported on first use: import vbi stays light
 
 __all__ = ["CovarianceColumns", "FactorColumns", "QuadratureColumns", "covariance_columns",
            "irregularity_covariance_factor", "path_length"]
@@ -122,7 +124,7 @@ def _pivoted_cholesky(C: np.ndarray, tol: float) -> np.ndarray:
     """U (N × rank) with ``C ≈ U Uᵀ``, pivots below ``tol`` dropped (LAPACK dpstrf; C is
     overwritten)."""
     N = C.shape[0]
-    c, piv, rank, info = dpstrf(C, lower=1, tol=tol, overwrite_a=1)
+    c, piv, rank, info = lapack.dpstrf(C, lower=1, tol=tol, overwrite_a=1)
     if info < 0:  # pragma: no cover
         raise RuntimeError(f"dpstrf failed (info={info})")
     # dpstrf: Pᵀ C P = L Lᵀ with L = tril(c)[:, :rank], P the permutation piv (1-based)

@@ -36,8 +36,8 @@ import time
 from collections.abc import Iterable
 
 import numpy as np
-import scipy.linalg as sla
 
+from .._lazy import LazyModule
 from ..solvers.excitation import evaluate_profile, evaluate_profile_rate
 from ..solvers.outputs import OutputSpec, parse_outputs
 from ..solvers.problem import Problem
@@ -47,6 +47,8 @@ from .memory import check_memory
 from .smooth_run import SmoothRun
 from .statistics import Statistics
 from .track_impulses import structure_impulse_responses
+
+sla = LazyModule("scipy.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["ExplicitMap", "explicit_map", "dense_etdm", "impulse_responses", "block_toeplitz", "lag_diagonal"]
 
@@ -469,8 +471,8 @@ def explicit_map(problem: Problem, outputs: Iterable[str] | None = None,
     if not isinstance(problem, Problem):
         raise ValueError(f"problem must be a vbi.Problem, got {type(problem).__name__}")
     if problem.is_nonlinear:
-        raise ValueError(f"explicit_map is the map of a linear problem; this one has "
-                         f"{'Bouc–Wen elements' if problem.vehicle.elements else f'contact={problem.contact!r}'}: "
+        what = "Bouc–Wen elements" if problem.vehicle.elements else f"contact={problem.contact!r}"
+        raise ValueError(f"explicit_map is the map of a linear problem; this one has {what}: "
                          f"use contact='linear' or 'rigid' and a linear vehicle (vbi.linear_vehicle), or "
                          f"vbi.etdm(..., linearization='gaussian') for the equivalent linearisation")
     specs = parse_outputs(problem, outputs)

@@ -31,12 +31,14 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
 
 from .._deprecation import legacy_call
+from .._lazy import LazyModule
 from .._validation import choice, finite_array, integer_at_least, nonnegative, positive
 from ..elements.bouc_wen import BoucWen
 from ..elements.linearization import LINEARIZATION_METHODS, linearize
+
+sla = LazyModule("scipy.linalg")  # imported on first use: import vbi stays light
 
 __all__ = [
     "HystereticSystem", "bouc_wen_oscillator",

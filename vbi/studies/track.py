@@ -35,8 +35,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.sparse.linalg import eigsh
 
+from .._lazy import LazyModule
 from .._validation import finite_array, nonnegative, positive
 from ..solvers.outputs import parse_outputs
 from ..solvers.problem import Problem
@@ -44,6 +44,8 @@ from ..stochastic.explicit import etdm
 from ..track.registry import as_spectrum
 from ..track.structure import Track
 from .deck_end import DeckEndStudy, deck_end_study
+
+spla = LazyModule("scipy.sparse.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["CASES", "ReceptanceStudy", "receptance_study", "TrackComparison", "track_comparison",
            "DeckEndComparison", "deck_end_comparison", "track_mass_per_length",
@@ -275,7 +277,7 @@ def first_structure_frequency(problem: Problem) -> float:
         omega, _ = problem.modal
         return float(omega[0] / (2 * np.pi))
     s = problem.track_structure
-    lam = eigsh(s.K.tocsc(), k=1, M=s.M.tocsc(), sigma=0.0, which="LM", return_eigenvectors=False)
+    lam = spla.eigsh(s.K.tocsc(), k=1, M=s.M.tocsc(), sigma=0.0, which="LM", return_eigenvectors=False)
     return float(np.sqrt(lam[0]) / (2 * np.pi))
 
 

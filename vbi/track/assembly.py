@@ -27,10 +27,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
+from .._lazy import LazyModule
 from .._validation import choice, finite_array, integer_at_least
 from ..bridges.hermite import hermite_element_matrices, hermite_shape_functions
+
+sp = LazyModule("scipy.sparse")  # imported on first use: import vbi stays light
 
 __all__ = ["TrackModel", "assemble_track", "decay_length", "end_length", "END_DECAY_LENGTHS"]
 

@@ -18,10 +18,12 @@ from collections.abc import Sequence
 from numbers import Real
 
 import numpy as np
-from scipy.linalg import block_diag
 
+from .._lazy import LazyModule
 from .._validation import integer_at_least, positive
 from .model import VehicleModel
+
+sla = LazyModule("scipy.linalg")  # imported on first use: import vbi stays light
 
 __all__ = ["Train", "stacked_arguments"]
 
@@ -60,8 +62,8 @@ def stacked_arguments(vehicles, label: str) -> tuple[dict, list[slice]]:
                 for k, (v, s) in enumerate(zip(vehicles, slices), start=1) for e in v.elements]
     own = [v.contact_stiffness for v in vehicles]
     arguments = dict(
-        M=block_diag(*(v.M for v in vehicles)), C=block_diag(*(v.C for v in vehicles)),
-        K=block_diag(*(v.linear_K for v in vehicles)), wheel_dofs=wheels,
+        M=sla.block_diag(*(v.M for v in vehicles)), C=sla.block_diag(*(v.C for v in vehicles)),
+        K=sla.block_diag(*(v.linear_K for v in vehicles)), wheel_dofs=wheels,
         axle_loads=np.concatenate([v.axle_loads for v in vehicles]), dof_names=names, aliases=aliases,
         elements=elements, contact_stiffness=None if any(k is None for k in own) else np.concatenate(own))
     return arguments, slices
