@@ -511,28 +511,17 @@ def dynamic_check(
     irregularity_part = phi_pp / 2 if maintenance == "careful" else phi_pp
     allowance = "phi''/2" if maintenance == "careful" else "phi''"
     static = [static_midspan_effects(t, L, bridge.EI) for _, t in items]
+    moment = np.array([s.moment for s in static])
     factor = 1.0 + np.nanmax(data["phi_dyn"][1], axis=1) + irregularity_part
-    ratio = factor * np.array([s.moment for s in static]) / (Phi * lm71.moment)
-    data["static_midspan_moment"] = (
-        ("train",),
-        np.array([s.moment for s in static]),
-        {"units": "N m", "long_name": "largest static mid-span bending moment of the train"},
-    )
-    data["static_midspan_deflection"] = (
-        ("train",),
-        np.array([s.deflection for s in static]),
-        {"units": "m", "long_name": "largest static mid-span deflection of the train"},
-    )
-    data["design_factor"] = (
-        ("train",),
-        factor,
-        {"units": "1", "long_name": f"1 + max phi'dyn + {allowance} (EN 1991-2 6.4.6.5(3))"},
-    )
-    data["design_moment_ratio"] = (
-        ("train",),
-        ratio,
-        {"units": "1", "long_name": "design_factor x static moment / (Phi x alpha x LM71 moment)"},
-    )
+    ratio = factor * moment / (Phi * lm71.moment)
+    for name, values, units, long_name in (
+        ("static_midspan_moment", moment, "N m", "largest static mid-span bending moment of the train"),
+        ("static_midspan_deflection", np.array([s.deflection for s in static]), "m",
+         "largest static mid-span deflection of the train"),
+        ("design_factor", factor, "1", f"1 + max phi'dyn + {allowance} (EN 1991-2 6.4.6.5(3))"),
+        ("design_moment_ratio", ratio, "1", "design_factor x static moment / (Phi x alpha x LM71 moment)"),
+    ):
+        data[name] = (("train",), values, {"units": units, "long_name": long_name})
     worst = int(np.nanargmax(ratio))
     decision = (
         dynamic_analysis_required(v_max, L, float(f_closed[0]))

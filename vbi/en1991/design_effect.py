@@ -200,8 +200,8 @@ def _lm71_maxima(L: float, EI: float) -> tuple[float, float]:
         if up - lo < 1e-12:
             continue
         nodes = lo + (up - lo) * (1 - np.cos(np.pi * (k + 0.5) / 9)) / 2
-        for which in (0, 1):
-            values = [_lm71_at(d, L, EI)[which] for d in nodes]
+        at_nodes = np.array([_lm71_at(d, L, EI) for d in nodes])  # (9, 2): deflection, moment
+        for values in at_nodes.T:
             poly = np.polynomial.Polynomial.fit(nodes, values, 4)
             for r in poly.deriv().roots():
                 if abs(r.imag) < 1e-9 and lo < r.real < up:

@@ -534,8 +534,9 @@ def simulate_track(problem, profile=None, solver: str = "direct", outputs=None, 
                          f"contact='loss' or 'hertz'; the whole-process iteration diverges: the contact "
                          f"springs are much stiffer than the track)")
     if problem.is_nonlinear and solver != "newton":
-        raise ValueError(f"contact={problem.contact!r} with a track is solved by solver='newton' (the "
-                         f"default for it), not {solver!r}")
+        why = "Bouc–Wen vehicle elements" if problem.vehicle.elements else f"contact={problem.contact!r}"
+        raise ValueError(f"a track problem with {why} is solved by solver='newton' (the default for it), "
+                         f"not {solver!r}")
     specs = parse_outputs(problem, outputs)
     r = evaluate_profile(problem, profile)
     squeeze = r.ndim == 2
